@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(ibdem VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "DEM-CFD with an immersed boundary method (Guo, Wu & Thornton 2013)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(IBDEM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(IBDEM_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(IBDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# Every dependency comes from Debian 12 packages (scripts/install-deps.sh);
+# nothing is downloaded at build time.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CGAL 5.5 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(IBDEM_TESTS)
+  find_package(Catch2 2 REQUIRED)
+endif()
+
+configure_file(include/ibdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ibdem/version.hpp @ONLY)
+
+# The simulation core: scene schema, DEM, probes, report. No VTK, no HDF5.
+file(GLOB_RECURSE IBDEM_CORE_SOURCES CONFIGURE_DEPENDS
+     src/util/*.cpp src/scene/*.cpp src/dem/*.cpp src/probes/*.cpp src/app/*.cpp)
+add_library(ibdem_core STATIC ${IBDEM_CORE_SOURCES})
+target_include_directories(ibdem_core PUBLIC include ${CMAKE_BINARY_DIR}/generated
+                           PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(ibdem_core PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+                      Eigen3::Eigen)
+
+# Output for ParaView (VTK XML) and checkpoints (HDF5).
+file(GLOB_RECURSE IBDEM_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(ibdem_io STATIC ${IBDEM_IO_SOURCES})
+target_include_directories(ibdem_io PUBLIC include ${CMAKE_BINARY_DIR}/generated
+                           PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(ibdem_io PUBLIC ibdem_core VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+                      PRIVATE ${HDF5_C_LIBRARIES} CGAL::CGAL)
+
+add_executable(ibdem src/main.cpp)
+target_link_libraries(ibdem PRIVATE ibdem_io ibdem_core)
+vtk_module_autoinit(TARGETS ibdem ibdem_io MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+if(IBDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

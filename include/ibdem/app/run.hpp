@@ -1,0 +1,35 @@
+#pragma once
+// Running and checking scenes (interface.md "Command line").
+#include <atomic>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "ibdem/scene/scene.hpp"
+
+namespace ibdem {
+
+struct RunOptions {
+  std::string out_dir;                 // "" = runs/<scene name>
+  std::optional<double> end_time;      // --end-time
+  int threads = 0;                     // 0 = all cores
+  bool quiet = false;
+  bool resume = false;
+};
+
+struct RunResult {
+  std::string status;  // completed | failed | interrupted
+  int exit_code = 0;
+  std::string out_dir;
+  std::string message;  // why it failed
+};
+
+// Set by SIGINT / SIGTERM; the run loop stops at the next step.
+extern std::atomic<bool> g_interrupted;
+
+RunResult run_scene(const Scene& s, const RunOptions& o);
+// Validates everything a run would (time steps, particle creation), prints
+// the set-up and the stability report. Throws InputError like run would.
+void check_scene(const Scene& s, std::ostream& out);
+
+}  // namespace ibdem

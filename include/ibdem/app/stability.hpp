@@ -1,0 +1,33 @@
+#pragma once
+// Time-step limits of a scene (report.json "stability", `ibdem check`).
+#include <string>
+#include <vector>
+
+#include "ibdem/scene/scene.hpp"
+
+namespace ibdem {
+
+struct StepLimit {
+  std::string name;   // e.g. "dem_rayleigh"
+  double limit = 0;   // s
+  double used = 0;    // s
+  bool hard = false;  // a hard limit refuses the run; a soft one warns
+  std::string detail;
+  bool violated() const { return used > limit; }
+};
+
+// Smallest radius of each species (inserted: mean - 3 std; file: its smallest).
+std::vector<double> species_min_radius(const Scene& s);
+
+// Rayleigh time step of the stiffest smallest particle (Li et al. 2005).
+StepLimit rayleigh_limit(const Scene& s);
+
+// The DEM time step the scene uses: auto = rayleigh_fraction x Rayleigh;
+// a given step above the Rayleigh step is an InputError naming the limit.
+double resolve_dem_time_step(const Scene& s);
+
+// Every limit, with the step used; soft limits that are violated go into
+// `warnings`.
+std::vector<StepLimit> stability_limits(const Scene& s, double dem_dt, std::vector<std::string>& warnings);
+
+}  // namespace ibdem

@@ -1,0 +1,23 @@
+#pragma once
+// Creating the particles of a scene: random non-overlapping insertion with
+// Gaussian diameters, or a CSV file of positions, velocities and diameters.
+#include <random>
+
+#include "ibdem/dem/particles.hpp"
+#include "ibdem/scene/scene.hpp"
+
+namespace ibdem {
+
+// Appends every species of the scene to `p`, ids 0..N-1 in order.
+// Throws InputError when a region cannot hold its particles or a file is bad.
+template <int D>
+void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p);
+
+// Reads x,y[,z],vx,vy[,vz],diameter (header line optional).
+struct FileParticle {
+  Vec3d x{}, v{};
+  double diameter = 0;
+};
+std::vector<FileParticle> read_particle_csv(const std::string& path, int dimensions);
+
+}  // namespace ibdem

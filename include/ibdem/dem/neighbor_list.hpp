@@ -1,0 +1,62 @@
+#pragma once
+// Linked-cell neighbor search with a skin (Verlet list, half: each pair
+// once). Pairs are kept in CSR form by their first particle. Periodic axes
+// are handled by a per-pair image shift fixed at build time, so positions
+// need wrapping only at rebuilds.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ibdem/dem/particles.hpp"
+
+namespace ibdem {
+
+struct Box {
+  std::array<double, 3> lower{}, upper{};
+  std::array<bool, 3> periodic{};
+  double length(int k) const { return upper[k] - lower[k]; }
+};
+
+template <int D>
+class NeighborList {
+ public:
+  // cell >= the largest pair cut-off (2 R_max + skin). Throws InputError if
+  // a periodic axis is shorter than three cells.
+  void configure(const Box& box, double max_radius, double skin);
+
+  // Wraps periodic positions into the box, then lists every pair closer
+  // than R_i + R_j + skin. Records positions for needs_rebuild().
+  void build(Particles<D>& p);
+  // True once some particle has moved more than skin / 2 since the build.
+  bool needs_rebuild(const Particles<D>& p) const;
+
+  // The order that sorts particles by cell (for locality); call before build.
+  std::vector<std::uint32_t> cell_order(Particles<D>& p);
+
+  std::size_t pair_count() const { return partner.size(); }
+  Vec<D> shift_of(std::uint8_t code) const {
+    Vec<D> s;
+    for (int k = 0; k < D; ++k) s[k] = (static_cast<int>((code >> (2 * k)) & 3u) - 1) * len_[k];
+    return s;
+  }
+  double skin() const { return skin_; }
+  int builds() const { return builds_; }
+
+  // CSR: the pairs of particle i are [offset[i], offset[i+1]).
+  std::vector<std::uint32_t> offset, partner;
+  std::vector<std::uint8_t> shift;  // 2 bits per axis: image of the partner (0: -L, 1: none, 2: +L)
+
+ private:
+  void wrap(Particles<D>& p) const;
+  int cell_of(const Vec<D>& x) const;
+
+  Box box_;
+  double skin_ = 0, cell_ = 0;
+  std::array<int, 3> nc_{1, 1, 1};
+  std::array<double, 3> len_{};
+  std::vector<Vec<D>> x_build_;
+  std::vector<std::uint32_t> cell_start_, cell_items_;
+  int builds_ = 0;
+};
+
+}  // namespace ibdem

@@ -1,0 +1,56 @@
+#pragma once
+// Probes: what a run measures (interface.md [[probes]]). Each writes
+// probes/<name>.csv as it goes (flushed, so a failed run keeps its rows)
+// and a summary for report.json.
+#include <fstream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ibdem/dem/particles.hpp"
+#include "ibdem/scene/scene.hpp"
+
+namespace ibdem {
+
+using Summary = std::vector<std::pair<std::string, double>>;
+
+// A CSV file with running final and mean values of each numeric column.
+class SeriesWriter {
+ public:
+  void open(const std::string& path, std::vector<std::string> columns);
+  void row(const std::vector<double>& values);
+  void flush() { out_.flush(); }
+  // "<column>_final" and "<column>_mean" for every column but t.
+  Summary summary(const std::string& suffix = "") const;
+
+ private:
+  std::ofstream out_;
+  std::vector<std::string> cols_;
+  std::vector<double> last_, sum_;
+  std::size_t rows_ = 0;
+};
+
+template <int D>
+class Probe {
+ public:
+  Probe(const ProbeSpec& spec) : spec_(spec) {}
+  virtual ~Probe() = default;
+  const ProbeSpec& spec() const { return spec_; }
+  // Opens probes/<name>.csv in `dir`.
+  virtual void open(const std::string& dir) = 0;
+  virtual void sample(double t, const Particles<D>& p) = 0;
+  virtual void finish(double t, const Particles<D>& p) {}
+  virtual Summary summary() const = 0;
+  virtual void flush() {}
+
+ protected:
+  ProbeSpec spec_;
+};
+
+// Builds the probes of a scene that need no gas. Throws InputError for a
+// probe whose inputs do not exist (an unknown particle id, say).
+template <int D>
+std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std::size_t n_particles);
+
+}  // namespace ibdem

@@ -1,0 +1,48 @@
+#include "ibdem/app/progress.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace ibdem {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+Progress::Progress(double end_time, bool quiet)
+    : end_(end_time), tty_(!quiet && isatty(STDOUT_FILENO)),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool final) {
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  if (!final && since < (tty_ ? 0.25 : 5.0)) return;
+  last_ = now;
+  const double wall = std::chrono::duration<double>(now - start_).count();
+  const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
+  const double eta = frac > 0 ? wall * (1 - frac) / frac : NAN;
+  const double rate = wall > 0 ? static_cast<double>(steps) * particles / wall : 0;
+  if (tty_) {
+    const int width = 30, fill = static_cast<int>(frac * width);
+    std::string bar(fill, '#');
+    bar.resize(width, '.');
+    std::printf("\r[%s] %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s ", bar.c_str(),
+                100 * frac, t, end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
+    if (final) std::printf("\n");
+  } else {
+    std::printf("progress: %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s\n", 100 * frac, t,
+                end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace ibdem

@@ -1,0 +1,230 @@
+// `ibdem run` and `ibdem check`.
+#include "ibdem/app/run.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "ibdem/app/progress.hpp"
+#include "ibdem/app/simulation.hpp"
+#include "ibdem/app/stability.hpp"
+#include "ibdem/io/json.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+std::atomic<bool> g_interrupted{false};
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What the scene asks for that this version cannot do yet: refused before
+// anything runs, rather than run without it.
+void refuse_unbuilt(const Scene& s) {
+  if (s.gas)
+    throw InputError(s.file + ": [gas]: the gas solver is not part of this version of ibdem yet; "
+                              "remove the [gas] table to run the particles in vacuum");
+  if (!s.bodies.empty())
+    throw InputError(s.file + ": [[bodies]]: immersed bodies are not part of this version of ibdem yet; "
+                              "remove the [[bodies]] tables");
+  for (const auto& p : s.probes)
+    if (p.type == "body" || p.type == "residence_index")
+      throw InputError(s.file + ": [[probes]] \"" + p.name + "\": type \"" + p.type +
+                       "\" needs bodies, which this version does not have yet");
+}
+
+int thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
+
+std::string limits_json(const std::vector<StepLimit>& limits) {
+  std::vector<std::string> items;
+  for (const auto& l : limits)
+    items.push_back(Json::Object()
+                        .str("name", l.name)
+                        .num("limit", l.limit)
+                        .num("used", l.used)
+                        .add("hard", l.hard ? "true" : "false")
+                        .str("detail", l.detail)
+                        .dump(4));
+  return Json::array(items);
+}
+
+template <int D>
+RunResult run_dim(const Scene& s, const RunOptions& o) {
+  const auto wall0 = Clock::now();
+  const int threads = thread_count(o.threads);
+  RunResult res;
+  res.out_dir = o.out_dir.empty() ? (fs::path("runs") / s.name).string() : o.out_dir;
+  fs::create_directories(fs::path(res.out_dir) / "probes");
+  {
+    std::ofstream rs(fs::path(res.out_dir) / "scene.resolved.toml");
+    rs << s.resolved_toml;
+  }
+  const double end_time = o.end_time.value_or(s.end_time);
+
+  Simulation<D> sim(s, threads);
+  DemSolver<D>& dem = sim.dem();
+  const double dt = sim.dem_time_step();
+  std::vector<std::string> warnings;
+  const auto limits = stability_limits(s, dt, warnings);
+  if (!sim.setup().settled)
+    warnings.push_back("settling stopped after [dem] settle_max_time = " + std::to_string(s.dem.settle_max_time) +
+                       " s before the particles came to rest (rms speed above settle_speed)");
+
+  auto probes = make_particle_probes<D>(s, dem.particles().size());
+  for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
+  std::vector<double> next_sample(probes.size(), 0.0);
+
+  const std::uint64_t n_steps = static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
+  const double setup_wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  Progress progress(end_time, o.quiet);
+  double probe_seconds = 0;
+  auto sample = [&](double t, bool force) {
+    const auto t0 = Clock::now();
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      const double iv = probes[k]->spec().interval;
+      if (force || iv == 0 || t >= next_sample[k] - 1e-6 * dt) {
+        probes[k]->sample(t, dem.particles());
+        next_sample[k] += iv;
+        while (iv > 0 && next_sample[k] <= t) next_sample[k] += iv;
+      }
+    }
+    probe_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  sample(0.0, true);
+
+  const auto loop0 = Clock::now();
+  std::uint64_t step = 0;
+  res.status = "completed";
+  try {
+    while (step < n_steps) {
+      if (g_interrupted.load(std::memory_order_relaxed)) {
+        res.status = "interrupted";
+        res.exit_code = kExitInterrupted;
+        break;
+      }
+      dem.step();  // 1. particles (Eqs. 1-2)
+      ++step;
+      const double t = step * dt;
+      sample(t, false);
+      progress.update(t, step, dem.particles().size());
+    }
+  } catch (const RunError& e) {
+    std::ostringstream m;
+    m << "the run failed at t = " << step * dt << " s: " << e.what();
+    res.status = "failed";
+    res.exit_code = kExitRunFailed;
+    res.message = m.str();
+  }
+  const double sim_time = step * dt;
+  const double loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
+  progress.done(sim_time, step, dem.particles().size());
+  for (auto& p : probes) {
+    p->finish(sim_time, dem.particles());
+    p->flush();
+  }
+  if (res.status == "interrupted")
+    warnings.push_back("interrupted at t = " + std::to_string(sim_time) +
+                       " s; this version writes no checkpoint, so --resume cannot continue it");
+
+  // report.json (interface.md "What a run writes").
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  const auto& tm = dem.timings();
+  Json::Object timings;
+  timings.num("setup", setup_wall).num("contacts", tm.contacts).num("neighbor", tm.neighbor)
+      .num("integration", tm.integration).num("probes", probe_seconds);
+  Json::Object probes_json;
+  for (const auto& p : probes) {
+    Json::Object po;
+    for (const auto& [k, v] : p->summary()) po.num(k, v);
+    probes_json.add(p->spec().name, po.dump(4));
+  }
+  std::vector<std::string> warn_json;
+  for (const auto& w : warnings) warn_json.push_back(Json::quote(w));
+  Json::Object setup;
+  setup.integer("settle_steps", static_cast<std::int64_t>(sim.setup().settle_steps))
+      .num("settle_time", sim.setup().settle_time)
+      .num("settle_wall_seconds", sim.setup().settle_wall);
+  Json::Object r;
+  r.str("scene", s.name)
+      .str("status", res.status)
+      .num("sim_time", sim_time)
+      .num("wall_seconds", wall)
+      .num("loop_wall_seconds", loop_wall)
+      .integer("dem_steps", static_cast<std::int64_t>(step))
+      .integer("gas_steps", 0)
+      .num("dem_time_step", dt)
+      .null("gas_time_step")
+      .integer("particles", static_cast<std::int64_t>(dem.particles().size()))
+      .integer("cells", 0)
+      .num("particle_steps_per_second", loop_wall > 0 ? dem.particles().size() * static_cast<double>(step) / loop_wall : 0)
+      .null("gas_mass_drift")
+      .integer("threads", threads)
+      .integer("neighbor_builds", dem.neighbor_builds())
+      .add("setup", setup.dump(2))
+      .add("timings", timings.dump(2))
+      .add("warnings", Json::array(warn_json))
+      .add("stability", limits_json(limits))
+      .add("probes", probes_json.dump(2));
+  if (!res.message.empty()) r.str("error", res.message);
+  std::ofstream rep(fs::path(res.out_dir) / "report.json");
+  rep << r.dump() << "\n";
+  if (!rep) throw RunError((fs::path(res.out_dir) / "report.json").string() + ": cannot write the report");
+  return res;
+}
+
+template <int D>
+void check_dim(const Scene& s, std::ostream& out) {
+  const double dt = resolve_dem_time_step(s);
+  std::vector<std::string> warnings;
+  const auto limits = stability_limits(s, dt, warnings);
+  out << "scene      " << s.name << " (" << s.file << ")\n"
+      << "dimensions " << s.dimensions << ", domain ";
+  for (int k = 0; k < D; ++k) out << (k ? " x " : "") << s.upper[k] - s.lower[k];
+  out << " m, periodic:";
+  bool any = false;
+  for (int k = 0; k < D; ++k)
+    if (s.periodic[k]) { out << " " << "xyz"[k]; any = true; }
+  out << (any ? "" : " none") << "\n";
+  out << "end_time   " << s.end_time << " s\n";
+  for (std::size_t k = 0; k < s.species.size(); ++k) {
+    const auto& sp = s.species[k];
+    out << "species " << k + 1 << "  " << s.materials[sp.material].name << ": ";
+    if (sp.file.empty())
+      out << sp.count << " inserted, d = " << sp.diameter_mean << " +- " << sp.diameter_std << " m"
+          << (sp.settle ? ", settled" : "") << "\n";
+    else
+      out << "from " << sp.file << "\n";
+  }
+  out << "gas        " << (s.gas ? "yes" : "none (vacuum)") << "\nbodies     " << s.bodies.size() << "\n\n";
+  out << "stability (time-step limits)\n";
+  for (const auto& l : limits)
+    out << "  " << std::left << std::setw(28) << l.name << " limit " << std::setw(12) << l.limit << " s  used "
+        << std::setw(12) << l.used << " s  " << (l.violated() ? (l.hard ? "REFUSED" : "WARNING") : "ok") << "  ("
+        << l.detail << ")\n";
+  for (const auto& w : warnings) out << "warning: " << w << "\n";
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& s, const RunOptions& o) {
+  refuse_unbuilt(s);
+  if (o.resume)
+    throw InputError("--resume: this version writes no checkpoints yet, so there is nothing to resume");
+  return s.dimensions == 2 ? run_dim<2>(s, o) : run_dim<3>(s, o);
+}
+
+void check_scene(const Scene& s, std::ostream& out) {
+  refuse_unbuilt(s);
+  if (s.dimensions == 2) check_dim<2>(s, out); else check_dim<3>(s, out);
+}
+
+}  // namespace ibdem

@@ -1,0 +1,105 @@
+#include "ibdem/app/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ibdem/dem/insertion.hpp"
+#include "ibdem/dem/material_table.hpp"
+#include "ibdem/dem/time_step.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+std::vector<double> species_min_radius(const Scene& s) {
+  std::vector<double> r;
+  for (const auto& sp : s.species) {
+    if (sp.file.empty()) {
+      r.push_back(0.5 * (sp.diameter_mean - 3 * sp.diameter_std));
+    } else {
+      double dmin = 1e300;
+      for (const auto& fp : read_particle_csv(sp.file, s.dimensions)) dmin = std::min(dmin, fp.diameter);
+      r.push_back(0.5 * dmin);
+    }
+  }
+  return r;
+}
+
+StepLimit rayleigh_limit(const Scene& s) {
+  StepLimit l{"dem_rayleigh", 1e300, 0, true, ""};
+  const auto rmin = species_min_radius(s);
+  for (std::size_t k = 0; k < s.species.size(); ++k) {
+    const MaterialSpec& m = s.materials[s.species[k].material];
+    const double t = rayleigh_time_step(rmin[k], m.density, m.youngs_modulus, m.poisson_ratio);
+    if (t < l.limit) {
+      l.limit = t;
+      std::ostringstream d;
+      d << "Rayleigh time step of the smallest " << m.name << " particle (d = " << 2 * rmin[k] << " m)";
+      l.detail = d.str();
+    }
+  }
+  return l;
+}
+
+double resolve_dem_time_step(const Scene& s) {
+  if (s.species.empty()) throw InputError(s.file + ": the scene has no [[particles]]");
+  const StepLimit r = rayleigh_limit(s);
+  if (s.dem.auto_time_step) return s.dem.rayleigh_fraction * r.limit;
+  if (s.dem.time_step > r.limit) {
+    std::ostringstream m;
+    m << s.file << ": [dem] time_step = " << s.dem.time_step << " s is above the " << r.detail << ", "
+      << r.limit << " s: the contacts would be unstable. Use time_step <= " << r.limit
+      << " s, or time_step = \"auto\" (rayleigh_fraction x the Rayleigh step)";
+    throw InputError(m.str());
+  }
+  return s.dem.time_step;
+}
+
+std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<std::string>& warnings) {
+  std::vector<StepLimit> out;
+  StepLimit r = rayleigh_limit(s);
+  r.used = dt;
+  out.push_back(r);
+
+  // Hertz contact time of each material pair at the highest expected
+  // impact speed: the free-fall speed over the domain height, or the
+  // largest initial speed. Fewer than 20 steps per contact is a warning.
+  const int vert = s.vertical_axis();
+  const double g = std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] + s.gravity[2] * s.gravity[2]);
+  double v = std::sqrt(2 * g * (s.upper[vert] - s.lower[vert]));
+  for (const auto& sp : s.species)
+    v = std::max(v, std::sqrt(sp.velocity[0] * sp.velocity[0] + sp.velocity[1] * sp.velocity[1] +
+                              sp.velocity[2] * sp.velocity[2]));
+  v = std::max(v, 0.1);
+  const auto rmin = species_min_radius(s);
+  auto pair_limit = [&](std::size_t a, int mat_b, double rb, const std::string& what) {
+    const MaterialSpec& ma = s.materials[s.species[a].material];
+    const MaterialSpec& mb = s.materials[mat_b];
+    const ContactSpec* c = s.contact(s.species[a].material, mat_b);
+    if (!c) return;
+    const PairProps pp = pair_props(ma, mb, c->friction, c->damping);
+    const double m1 = ma.density * 4.0 / 3.0 * M_PI * std::pow(rmin[a], 3);
+    double m_eff = m1, r_eff = rmin[a];
+    if (rb > 0) {
+      const double m2 = mb.density * 4.0 / 3.0 * M_PI * rb * rb * rb;
+      m_eff = m1 * m2 / (m1 + m2);
+      r_eff = rmin[a] * rb / (rmin[a] + rb);
+    }
+    const double tc = hertz_contact_time(m_eff, r_eff, pp.e_star, v);
+    std::ostringstream d;
+    d << "Hertz contact time / 20 of " << what << " at " << v << " m/s (t_c = " << tc << " s)";
+    StepLimit l{"dem_hertz_" + ma.name + "_" + mb.name + (rb > 0 ? "" : "_wall"), tc / 20.0, dt, false, d.str()};
+    if (l.violated()) warnings.push_back("time step " + std::to_string(dt) + " s gives fewer than 20 steps per " + what + " contact");
+    out.push_back(l);
+  };
+  for (std::size_t a = 0; a < s.species.size(); ++a) {
+    for (std::size_t b = a; b < s.species.size(); ++b)
+      pair_limit(a, s.species[b].material, rmin[b],
+                 s.materials[s.species[a].material].name + "-" + s.materials[s.species[b].material].name);
+    if (s.wall_material >= 0)
+      pair_limit(a, s.wall_material, 0.0, s.materials[s.species[a].material].name + "-wall");
+  }
+  return out;
+}
+
+}  // namespace ibdem

@@ -1,0 +1,294 @@
+// The DEM engine: Eqs. 1-2 integrated by velocity Verlet (the paper's
+// second-order central difference), contact forces of Eqs. 34-36 with
+// Hertz-Mindlin springs.
+#include "ibdem/dem/dem_solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ibdem/dem/contact/law.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+template <int D>
+DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
+                        int wall_material, Vec<D> gravity, DemSettings settings)
+    : p_(std::move(particles)), mat_(std::move(materials)), box_(box), walls_(std::move(walls)),
+      wall_material_(wall_material), g_(gravity), s_(settings) {
+  double rmax = 0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  nl_.configure(box_, rmax, s_.skin);
+  wall_hist_.assign(walls_.size(), std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
+  deferred_.resize(std::max(1, s_.threads));
+  rebuild();
+  compute_forces();
+}
+
+template <int D>
+void DemSolver<D>::rebuild() {
+  const auto t0 = Clock::now();
+  std::vector<std::uint32_t> old_offset = std::move(nl_.offset), old_partner = std::move(nl_.partner);
+  std::vector<contact::TangentialHistory<D>> old_hist = std::move(hist_);
+  std::vector<std::int64_t> old_id = p_.id;
+
+  if (s_.sort_interval > 0 && nl_.builds() % s_.sort_interval == 0) {
+    const std::vector<std::uint32_t> order = nl_.cell_order(p_);
+    p_.permute(order);
+    for (auto& wh : wall_hist_) Particles<D>::permute_field(wh, order);
+    if (!f_ext_.empty()) Particles<D>::permute_field(f_ext_, order);
+  }
+  nl_.build(p_);
+  index_of_id_.assign(p_.size(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
+  hist_.assign(nl_.pair_count(), {Vec<D>::zero(), 0.0});
+  if (!old_offset.empty()) transfer_history(old_offset, old_partner, old_hist, old_id);
+  tm_.neighbor += seconds_since(t0);
+}
+
+// Contact history survives rebuilds: each active contact is found again in
+// the new list by the ids of its particles (its orientation may flip).
+template <int D>
+void DemSolver<D>::transfer_history(const std::vector<std::uint32_t>& old_offset,
+                                    const std::vector<std::uint32_t>& old_partner,
+                                    const std::vector<contact::TangentialHistory<D>>& old_hist,
+                                    const std::vector<std::int64_t>& old_id) {
+  auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+    for (std::uint32_t k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k)
+      if (nl_.partner[k] == b) return k;
+    return -1;
+  };
+  const std::size_t n_old = old_offset.size() - 1;
+  for (std::size_t i = 0; i < n_old; ++i) {
+    for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k) {
+      const auto& h = old_hist[k];
+      if (h.radius <= 0.0) continue;
+      const std::uint32_t a = index_of_id_[old_id[i]], b = index_of_id_[old_id[old_partner[k]]];
+      if (std::int64_t q = find(a, b); q >= 0) {
+        hist_[q] = h;
+      } else if ((q = find(b, a)) >= 0) {
+        hist_[q] = {-h.force, h.radius};  // stored as the force on the first particle
+      }
+    }
+  }
+}
+
+template <int D>
+void DemSolver<D>::compute_forces() {
+  const auto t0 = Clock::now();
+  const std::size_t n = p_.size();
+  const double dt = s_.dt;
+  const bool has_ext = !f_ext_.empty();
+  const int nth = std::max(1, s_.threads);
+  std::vector<double> worst(nth, 0.0);
+  std::vector<std::int64_t> worst_i(nth, -1), worst_j(nth, -1);
+
+#pragma omp parallel num_threads(nth) if (nth > 1)
+  {
+    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::uint32_t lo = static_cast<std::uint32_t>(n * tid / nt);
+    const std::uint32_t hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
+    auto& deferred = deferred_[tid];
+    deferred.clear();
+    // Eq. 1: gravity and external (fluid) forces; only this thread writes
+    // directly into its own range, so no barrier is needed.
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      p_.f[i] = g_ * p_.mass[i];
+      if (has_ext) p_.f[i] += f_ext_[i];
+      p_.t[i] = spin_zero<D>();
+    }
+    double my_worst = 0;
+    std::int64_t wi = -1, wj = -1;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      const Vec<D> xi = p_.x[i], vi = p_.v[i];
+      const Spin<D> wi_ = p_.w[i];
+      const double ri = p_.radius[i], mi = p_.mass[i];
+      const int mati = p_.material[i];
+      Vec<D> fi = Vec<D>::zero();
+      Spin<D> ti = spin_zero<D>();
+      for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+        const std::uint32_t j = nl_.partner[k];
+        const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - xi;
+        const double r2 = dot(d, d), sum = ri + p_.radius[j];
+        if (r2 >= sum * sum) {
+          if (hist_[k].radius != 0.0) hist_[k].radius = 0.0;
+          continue;
+        }
+        const double r = std::sqrt(r2), rj = p_.radius[j], mj = p_.mass[j];
+        const double overlap = sum - r;
+        const Vec<D> nrm = d * (1.0 / r);
+        const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
+        const Vec<D> v_rel = (vi + spin_cross(wi_, nrm * li)) - (p_.v[j] + spin_cross(p_.w[j], nrm * (-lj)));
+        const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri * rj / sum, mi * mj / (mi + mj)},
+                                                         mat_(mati, p_.material[j]), hist_[k], dt);
+        const auto tn = cross(nrm, F.tangential);
+        fi += F.on_i;
+        ti += tn * li;
+        if (j >= lo && j < hi) {
+          p_.f[j] -= F.on_i;
+          p_.t[j] += tn * lj;
+        } else {
+          deferred.push_back({j, -F.on_i, tn * lj});
+        }
+        const double ratio = overlap / std::min(ri, rj);
+        if (ratio > my_worst) { my_worst = ratio; wi = i; wj = j; }
+      }
+      p_.f[i] += fi;
+      p_.t[i] += ti;
+    }
+    // Flat domain walls: m* = m (Eq. 36 with an infinite wall mass).
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const FlatWall& wall = walls_[w];
+      auto& wh = wall_hist_[w];
+      for (std::uint32_t i = lo; i < hi; ++i) {
+        const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
+        const double ri = p_.radius[i];
+        const double overlap = ri - gap;
+        if (overlap <= 0.0) {
+          if (wh[i].radius != 0.0) wh[i].radius = 0.0;
+          continue;
+        }
+        Vec<D> nrm = Vec<D>::zero();
+        nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
+        const double li = ri - 0.5 * overlap;
+        const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li);
+        const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
+                                                         mat_(p_.material[i], wall_material_), wh[i], dt);
+        p_.f[i] += F.on_i;
+        p_.t[i] += cross(nrm, F.tangential) * li;
+        const double ratio = overlap / ri;
+        if (ratio > my_worst) { my_worst = ratio; wi = i; wj = -1 - static_cast<std::int64_t>(w); }
+      }
+    }
+    worst[tid] = my_worst;
+    worst_i[tid] = wi;
+    worst_j[tid] = wj;
+  }
+  for (int t = 0; t < nth; ++t)
+    for (const auto& d : deferred_[t]) {
+      p_.f[d.j] += d.f;
+      p_.t[d.j] += d.t;
+    }
+  max_overlap_ = 0;
+  for (int t = 0; t < nth; ++t)
+    if (worst[t] > max_overlap_) {
+      max_overlap_ = worst[t];
+      worst_pair_[0] = worst_i[t];
+      worst_pair_[1] = worst_j[t];
+    }
+  tm_.contacts += seconds_since(t0);
+}
+
+template <int D>
+void DemSolver<D>::step() {
+  const double dt = s_.dt, h = 0.5 * dt;
+  const std::size_t n = p_.size();
+  const int nth = std::max(1, s_.threads);
+  auto t0 = Clock::now();
+  // First half kick and drift (velocity Verlet).
+#pragma omp parallel for num_threads(nth) if (nth > 1) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
+    p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
+    p_.x[i] += p_.v[i] * dt;
+  }
+  tm_.integration += seconds_since(t0);
+  if (nl_.needs_rebuild(p_)) rebuild();
+  compute_forces();
+  t0 = Clock::now();
+  double check = 0;
+#pragma omp parallel for num_threads(nth) if (nth > 1) schedule(static) reduction(+ : check)
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
+    p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
+    check += p_.v[i][0] + p_.x[i][D - 1];
+  }
+  tm_.integration += seconds_since(t0);
+  ++steps_;
+  if (!std::isfinite(check) || max_overlap_ > s_.max_overlap) check_state();
+}
+
+// Says where the state went wrong; called only once it has.
+template <int D>
+void DemSolver<D>::check_state() const {
+  std::ostringstream m;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    bool ok = true;
+    for (int k = 0; k < D; ++k) ok &= std::isfinite(p_.x[i][k]) && std::isfinite(p_.v[i][k]) && std::isfinite(p_.f[i][k]);
+    if (!ok) {
+      m << "particle id " << p_.id[i] << " has a non-finite position, velocity or force at DEM step " << steps_
+        << "; likely cause: a time step too large for the contact stiffness, or a non-finite external force";
+      throw RunError(m.str());
+    }
+  }
+  if (max_overlap_ > s_.max_overlap) {
+    m << "overlap of " << max_overlap_ << " of the smaller radius between particle id " << p_.id[worst_pair_[0]];
+    if (worst_pair_[1] >= 0)
+      m << " and particle id " << p_.id[worst_pair_[1]];
+    else
+      m << " and domain wall " << (-1 - worst_pair_[1]);
+    m << " at DEM step " << steps_ << " (limit [dem] max_overlap = " << s_.max_overlap
+      << "); likely cause: impact speeds too high for the time step, or particles created overlapping";
+    throw RunError(m.str());
+  }
+}
+
+template <int D>
+std::size_t DemSolver<D>::active_contacts() const {
+  std::size_t c = 0;
+  for (const auto& h : hist_) c += h.radius > 0;
+  for (const auto& wh : wall_hist_)
+    for (const auto& h : wh) c += h.radius > 0;
+  return c;
+}
+
+template <int D>
+double DemSolver<D>::kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * p_.mass[i] * dot(p_.v[i], p_.v[i]) + 0.5 / p_.inv_inertia[i] * spin_dot(p_.w[i], p_.w[i]);
+  return e;
+}
+
+template <int D>
+double DemSolver<D>::elastic_energy() const {
+  // Hertz: U = 8/15 E* sqrt(R*) d^2.5 (= 2/5 F d); Mindlin: |F_t|^2 / (2 K_t).
+  double e = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_.partner[k];
+      const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - p_.x[i];
+      const double sum = p_.radius[i] + p_.radius[j], r = norm(d);
+      if (r >= sum) continue;
+      const PairProps& pp = mat_(p_.material[i], p_.material[j]);
+      const double reff = p_.radius[i] * p_.radius[j] / sum, ov = sum - r;
+      e += 8.0 / 15.0 * pp.e_star * std::sqrt(reff) * std::pow(ov, 2.5);
+      if (hist_[k].radius > 0) e += dot(hist_[k].force, hist_[k].force) / (2 * 8 * pp.g_star * hist_[k].radius);
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const FlatWall& wall = walls_[w];
+      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
+      const double ov = p_.radius[i] - gap;
+      if (ov <= 0) continue;
+      const PairProps& pp = mat_(p_.material[i], wall_material_);
+      e += 8.0 / 15.0 * pp.e_star * std::sqrt(p_.radius[i]) * std::pow(ov, 2.5);
+    }
+  }
+  return e;
+}
+
+template class DemSolver<2>;
+template class DemSolver<3>;
+
+}  // namespace ibdem

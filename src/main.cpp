@@ -1,0 +1,128 @@
+// ibdem: the command line (interface.md "Command line").
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ibdem/app/run.hpp"
+#include "ibdem/scene/loader.hpp"
+#include "ibdem/scene/schema.hpp"
+#include "ibdem/util/error.hpp"
+#include "ibdem/version.hpp"
+
+namespace ibdem {
+std::string library_versions();
+}
+
+namespace {
+
+const char* kUsage = R"(ibdem: DEM-CFD with an immersed boundary method for gas-particle flows
+
+usage:
+  ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume]
+  ibdem check SCENE.toml          validate, print the set-up and the stability report, run nothing
+  ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]
+  ibdem geometry FILE.stl [--units mm]
+  ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
+  ibdem --version | --help | --help-scene
+
+run options:
+  --out DIR       output folder (default: runs/<scene name>)
+  --end-time T    simulated time in s (default: [scene] end_time)
+  --threads N     worker threads (default: all cores)
+  --quiet         a progress line every few seconds instead of a bar
+  --resume        continue from DIR/checkpoint.h5
+
+exit codes: 0 done, 1 the run failed, 2 bad input, 130 interrupted
+--help-scene prints every scene key with its type, unit, default and range.
+)";
+
+void on_signal(int) { ibdem::g_interrupted.store(true); }
+
+[[noreturn]] void bad_option(const std::string& what) {
+  throw ibdem::InputError(what + " (see ibdem --help)");
+}
+
+double parse_number(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x > 0)) bad_option(opt + " " + v + ": expected a positive number");
+  return x;
+}
+
+int cmd_run(const std::vector<std::string>& a) {
+  ibdem::RunOptions o;
+  std::string scene;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
+      return a[++i];
+    };
+    if (a[i] == "--out") o.out_dir = value();
+    else if (a[i] == "--end-time") { const std::string v = value(); o.end_time = parse_number("--end-time", v); }
+    else if (a[i] == "--threads") {
+      const std::string v = value();
+      const double t = parse_number("--threads", v);
+      if (t != static_cast<int>(t) || t > 1024) bad_option("--threads " + v + ": expected a whole number from 1 to 1024");
+      o.threads = static_cast<int>(t);
+    } else if (a[i] == "--quiet") o.quiet = true;
+    else if (a[i] == "--resume") o.resume = true;
+    else if (!a[i].empty() && a[i][0] == '-') bad_option("run: unknown option " + a[i]);
+    else if (scene.empty()) scene = a[i];
+    else bad_option("run: more than one scene file given (" + scene + ", " + a[i] + ")");
+  }
+  if (scene.empty()) bad_option("run: no scene file given");
+  const ibdem::Scene s = ibdem::load_scene(scene);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const ibdem::RunResult r = ibdem::run_scene(s, o);
+  std::cout << "ibdem: " << r.status << "; output in " << r.out_dir << " (report.json)\n";
+  if (!r.message.empty()) std::cerr << "ibdem: " << r.message << "\n";
+  return r.exit_code;
+}
+
+int cmd_check(const std::vector<std::string>& a) {
+  if (a.size() != 1) bad_option("check: expected exactly one scene file");
+  const ibdem::Scene s = ibdem::load_scene(a[0]);
+  ibdem::check_scene(s, std::cout);
+  std::cout << "ibdem: " << a[0] << " is valid\n";
+  return ibdem::kExitDone;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+      std::cout << kUsage;
+      return args.empty() ? ibdem::kExitBadInput : ibdem::kExitDone;
+    }
+    if (args[0] == "--version") {
+      std::cout << "ibdem " << IBDEM_VERSION << "\nbuilt with " << ibdem::library_versions() << "\n";
+      return ibdem::kExitDone;
+    }
+    if (args[0] == "--help-scene") {
+      std::cout << ibdem::schema::describe();
+      return ibdem::kExitDone;
+    }
+    const std::string cmd = args[0];
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (cmd == "run") return cmd_run(rest);
+    if (cmd == "check") return cmd_check(rest);
+    if (cmd == "render" || cmd == "geometry" || cmd == "study")
+      throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
+    bad_option("unknown command '" + cmd + "'");
+  } catch (const ibdem::InputError& e) {
+    std::cerr << "ibdem: error: " << e.what() << "\n";
+    return ibdem::kExitBadInput;
+  } catch (const ibdem::RunError& e) {
+    std::cerr << "ibdem: run failed: " << e.what() << "\n";
+    return ibdem::kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "ibdem: run failed: " << e.what() << "\n";
+    return ibdem::kExitRunFailed;
+  }
+}

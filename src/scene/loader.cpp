@@ -1,0 +1,541 @@
+// Scene loading (interface.md "Scene file"): TOML -> validated Scene.
+#include "ibdem/scene/loader.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "ibdem/util/error.hpp"
+#include "table_reader.hpp"
+
+namespace ibdem {
+
+namespace fs = std::filesystem;
+
+int Scene::material_index(const std::string& n) const {
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+const ContactSpec* Scene::contact(int a, int b) const {
+  for (const auto& c : contacts)
+    if ((c.a == a && c.b == b) || (c.a == b && c.b == a)) return &c;
+  return nullptr;
+}
+
+int Scene::vertical_axis() const {
+  int best = dimensions - 1;
+  double gmax = 0;
+  for (int k = 0; k < dimensions; ++k)
+    if (std::abs(gravity[k]) > gmax) { gmax = std::abs(gravity[k]); best = k; }
+  return best;
+}
+
+namespace {
+
+const char* kAxis[3] = {"x", "y", "z"};
+const char* kFaces[6] = {"x_lower", "x_upper", "y_lower", "y_upper", "z_lower", "z_upper"};
+
+int axis_index(const std::string& a) { return a == "x" ? 0 : a == "y" ? 1 : 2; }
+
+Vec3d to3(const std::vector<double>& v) {
+  Vec3d r{};
+  for (std::size_t k = 0; k < v.size() && k < 3; ++k) r[k] = v[k];
+  return r;
+}
+
+class Loader {
+ public:
+  Loader(const std::string& path) : file_(path) {
+    dir_ = fs::path(path).parent_path();
+  }
+
+  Scene run(const toml::table& root) {
+    Scene s;
+    s.file = file_;
+    static const std::set<std::string> top = {"scene", "domain", "materials", "contacts", "particles",
+                                              "dem", "gas", "bodies", "probes", "output", "render"};
+    for (auto&& [k, v] : root) {
+      if (!top.count(std::string(k.str())))
+        throw InputError(at(file_, static_cast<int>(k.source().begin.line)) + "unknown table or key '" +
+                         std::string(k.str()) + "'; a scene has the tables [scene], [domain], "
+                         "[materials.NAME], [[contacts]], [[particles]], [dem], [gas], [[bodies]], "
+                         "[[probes]], [output], [render]");
+    }
+    read_scene(root, s);
+    read_domain(root, s);
+    read_materials(root, s);
+    read_contacts(root, s);
+    read_particles(root, s);
+    read_dem(root, s);
+    read_gas(root, s);
+    read_bodies(root, s);
+    read_probes(root, s);
+    read_output(root, s);
+    check_pairs(s);
+    std::ostringstream o;
+    o << "# Resolved scene: " << file_ << " with every default filled in.\n" << out_ << "\n";
+    s.resolved_toml = o.str();
+    return s;
+  }
+
+ private:
+  const toml::table& need_table(const toml::table& root, const char* name) {
+    const toml::node* n = root.get(name);
+    if (!n) throw InputError(at(file_, 0) + "missing table [" + std::string(name) + "]");
+    if (!n->is_table())
+      throw InputError(at(file_, static_cast<int>(n->source().begin.line)) + "'" + name + "' must be a table [" + name + "]");
+    return *n->as_table();
+  }
+  toml::table& out_table(const char* name) {
+    out_.insert_or_assign(name, toml::table{});
+    return *out_.get(name)->as_table();
+  }
+  const toml::array* table_array(const toml::table& root, const char* name) {
+    const toml::node* n = root.get(name);
+    if (!n) return nullptr;
+    if (!n->is_array_of_tables())
+      throw InputError(at(file_, static_cast<int>(n->source().begin.line)) + "'" + name +
+                       "' must be an array of tables: write [[" + name + "]] before each entry");
+    return n->as_array();
+  }
+
+  void read_scene(const toml::table& root, Scene& s) {
+    TableReader r(need_table(root, "scene"), schema::table("scene"), file_, "[scene]", out_table("scene"));
+    s.name = r.string("name");
+    if (s.name.empty() || s.name.find('/') != std::string::npos)
+      r.fail("name", "must be a non-empty name without '/' (it names the output folder)");
+    s.dimensions = static_cast<int>(r.integer("dimensions"));
+    s.end_time = r.number("end_time");
+    s.seed = static_cast<std::uint64_t>(r.integer("seed"));
+  }
+
+  void read_domain(const toml::table& root, Scene& s) {
+    TableReader r(need_table(root, "domain"), schema::table("domain"), file_, "[domain]", out_table("domain"));
+    const std::size_t D = s.dimensions;
+    s.lower = to3(r.numbers("lower", D));
+    s.upper = to3(r.numbers("upper", D));
+    for (std::size_t k = 0; k < D; ++k)
+      if (!(s.upper[k] > s.lower[k]))
+        r.fail("upper", std::string("upper ") + kAxis[k] + " must be above lower " + kAxis[k]);
+    for (const auto& a : r.strings("periodic")) {
+      int k = axis_index(a);
+      if (k >= s.dimensions) r.fail("periodic", "axis \"" + a + "\" does not exist in a 2-D scene");
+      s.periodic[k] = true;
+    }
+    s.gravity = to3(r.numbers("gravity", D));
+    s.depth = r.number_opt("depth");
+    if (s.depth && s.dimensions == 3) r.fail("depth", "applies only to 2-D scenes; remove it");
+    wall_material_ = r.string_opt("wall_material");
+    wall_line_ = r.line("wall_material");
+    bool any_wall = false;
+    for (int k = 0; k < s.dimensions; ++k) any_wall |= !s.periodic[k];
+    if (any_wall && !wall_material_)
+      r.fail_table("the domain has walls (non-periodic faces) but no wall_material; add "
+                   "wall_material = \"<material>\"");
+  }
+
+  void read_materials(const toml::table& root, Scene& s) {
+    const toml::table& mats = need_table(root, "materials");
+    toml::table& out = out_table("materials");
+    for (auto&& [k, v] : mats) {
+      std::string name(k.str());
+      if (!v.is_table())
+        throw InputError(at(file_, static_cast<int>(k.source().begin.line)) + "materials." + name +
+                         " must be a table: write [materials." + name + "]");
+      out.insert_or_assign(name, toml::table{});
+      TableReader r(*v.as_table(), schema::table("materials.*"), file_, "[materials." + name + "]",
+                    *out.get(name)->as_table());
+      MaterialSpec m;
+      m.name = name;
+      m.density = r.number("density");
+      m.youngs_modulus = r.number("youngs_modulus");
+      m.poisson_ratio = r.number("poisson_ratio");
+      s.materials.push_back(m);
+    }
+    if (s.materials.empty()) throw InputError(at(file_, 0) + "[materials] defines no material");
+    if (wall_material_) {
+      s.wall_material = s.material_index(*wall_material_);
+      if (s.wall_material < 0)
+        throw InputError(at(file_, wall_line_) + "[domain] wall_material = \"" + *wall_material_ +
+                         "\": no such material; define [materials." + *wall_material_ + "]");
+    }
+  }
+
+  int material(TableReader& r, std::string_view key, const std::string& name, const Scene& s) {
+    int m = s.material_index(name);
+    if (m < 0) {
+      std::string known;
+      for (const auto& mm : s.materials) known += (known.empty() ? "" : ", ") + mm.name;
+      r.fail(key, "no such material \"" + name + "\"; defined: " + known);
+    }
+    return m;
+  }
+
+  void read_contacts(const toml::table& root, Scene& s) {
+    const toml::array* arr = table_array(root, "contacts");
+    if (!arr) return;
+    toml::array out;
+    int i = 0;
+    for (const auto& e : *arr) {
+      ++i;
+      toml::table o;
+      TableReader r(*e.as_table(), schema::table("contacts[]"), file_, "[[contacts]] #" + std::to_string(i), o);
+      auto pair = r.strings("pair");
+      if (pair.size() != 2) r.fail("pair", "needs exactly two material names");
+      ContactSpec c;
+      c.a = material(r, "pair", pair[0], s);
+      c.b = material(r, "pair", pair[1], s);
+      if (s.contact(c.a, c.b)) r.fail("pair", "this pair already has a [[contacts]] entry");
+      c.friction = r.number("friction");
+      c.damping = r.number("damping");
+      s.contacts.push_back(c);
+      contact_lines_.push_back(r.line());
+      out.push_back(std::move(o));
+    }
+    out_.insert_or_assign("contacts", std::move(out));
+  }
+
+  void read_particles(const toml::table& root, Scene& s) {
+    const toml::array* arr = table_array(root, "particles");
+    if (!arr) return;
+    toml::array out;
+    int i = 0;
+    const std::size_t D = s.dimensions;
+    for (const auto& e : *arr) {
+      ++i;
+      toml::table o;
+      std::string where = "[[particles]] #" + std::to_string(i);
+      TableReader r(*e.as_table(), schema::table("particles[]"), file_, where, o);
+      SpeciesSpec p;
+      p.material = material(r, "material", r.string("material"), s);
+      auto file = r.string_opt("file");
+      bool insert = r.has("insert") || r.has("count");
+      if (file && insert) r.fail("file", "give either file or count/insert, not both");
+      if (!file && !r.has("count"))
+        r.fail_table("needs either count (with diameter, and optionally insert) or file");
+      if (file) {
+        fs::path f(*file);
+        if (f.is_relative()) f = dir_ / f;
+        if (!fs::exists(f)) r.fail("file", "file not found: " + f.string());
+        p.file = f.string();
+        if (r.has("diameter")) r.fail("diameter", "comes from the file's diameter column; remove it");
+      } else {
+        p.count = static_cast<int>(r.integer("count"));
+        const toml::node* d = r.node("diameter");
+        if (!d) r.fail_table("missing key 'diameter': a number in m, or { mean = ..., std = ... }");
+        if (d->is_number()) {
+          p.diameter_mean = r.number("diameter");
+        } else if (d->is_table()) {
+          toml::table od;
+          TableReader rd(*d->as_table(), schema::table("particles[].diameter"), file_, where + " diameter", od);
+          p.diameter_mean = rd.number("mean");
+          p.diameter_std = rd.number("std");
+          if (p.diameter_std >= p.diameter_mean / 3.0)
+            rd.fail("std", "must be below mean / 3, so that the distribution cut at 3 std stays positive");
+          r.record("diameter", std::move(od));
+        } else {
+          r.fail("diameter", "wrong type: a number in m, or { mean = ..., std = ... }");
+        }
+        p.has_insert = true;
+        p.insert_lower = s.lower;
+        p.insert_upper = s.upper;
+        if (const toml::table* in = r.table("insert")) {
+          toml::table oi;
+          TableReader ri(*in, schema::table("particles[].insert"), file_, where + " insert", oi);
+          p.insert_lower = to3(ri.numbers("lower", D));
+          p.insert_upper = to3(ri.numbers("upper", D));
+          for (std::size_t k = 0; k < D; ++k) {
+            if (!(p.insert_upper[k] > p.insert_lower[k]))
+              ri.fail("upper", std::string("upper ") + kAxis[k] + " must be above lower " + kAxis[k]);
+            const double tol = 1e-12 * (s.upper[k] - s.lower[k]);
+            if (p.insert_lower[k] < s.lower[k] - tol || p.insert_upper[k] > s.upper[k] + tol)
+              ri.fail(p.insert_lower[k] < s.lower[k] - tol ? "lower" : "upper",
+                      std::string("the insertion region leaves the domain along ") + kAxis[k] +
+                          "; keep it inside [domain] lower..upper");
+          }
+          r.record("insert", std::move(oi));
+        }
+      }
+      if (auto v = r.numbers_opt("velocity", D)) p.velocity = to3(*v);
+      if (auto w = r.numbers_opt("angular_velocity", s.dimensions == 2 ? 1 : 3)) {
+        if (s.dimensions == 2) p.angular_velocity = {0, 0, (*w)[0]}; else p.angular_velocity = to3(*w);
+      }
+      p.settle = r.boolean("settle");
+      s.species.push_back(p);
+      out.push_back(std::move(o));
+    }
+    out_.insert_or_assign("particles", std::move(out));
+  }
+
+  void read_dem(const toml::table& root, Scene& s) {
+    static const toml::table empty;
+    const toml::table& t = root.contains("dem") ? need_table(root, "dem") : empty;
+    TableReader r(t, schema::table("dem"), file_, "[dem]", out_table("dem"));
+    const toml::node* ts = r.node("time_step");
+    if (!ts || (ts->is_string() && ts->as_string()->get() == "auto")) {
+      s.dem.auto_time_step = true;
+      r.record("time_step", "auto");
+    } else if (ts->is_number()) {
+      s.dem.auto_time_step = false;
+      s.dem.time_step = r.number("time_step");
+    } else {
+      r.fail("time_step", "must be \"auto\" or a time step in s");
+    }
+    s.dem.rayleigh_fraction = r.number("rayleigh_fraction");
+    s.dem.skin = r.number("skin");
+    s.dem.sort_interval = static_cast<int>(r.integer("sort_interval"));
+    s.dem.settle_speed = r.number("settle_speed");
+    s.dem.settle_max_time = r.number("settle_max_time");
+    s.dem.max_overlap = r.number("max_overlap");
+  }
+
+  void read_gas(const toml::table& root, Scene& s) {
+    if (!root.contains("gas")) return;
+    TableReader r(need_table(root, "gas"), schema::table("gas"), file_, "[gas]", out_table("gas"));
+    GasSpec g;
+    auto cells = r.integers("cells");
+    if (cells.size() != static_cast<std::size_t>(s.dimensions))
+      r.fail("cells", "needs " + std::to_string(s.dimensions) + " cell counts, one per axis");
+    for (auto c : cells) {
+      if (c < 1 || c > 100000) r.fail("cells", "each cell count must be in [1, 100000]");
+      g.cells.push_back(static_cast<int>(c));
+    }
+    g.pressure = r.number("pressure");
+    g.temperature = r.number("temperature");
+    g.molar_mass = r.number("molar_mass");
+    g.viscosity = r.number("viscosity");
+    g.bulk_viscosity = r.number("bulk_viscosity");
+    g.time_step = r.number("time_step");
+    g.drag = r.string("drag");
+    g.tolerance = r.number("tolerance");
+    g.max_iterations = static_cast<int>(r.integer("max_iterations"));
+    toml::table& gout = *out_.get("gas")->as_table();
+    if (const toml::table* b = r.table("boundaries")) {
+      toml::table ob;
+      TableReader rb(*b, schema::table("gas.boundaries"), file_, "[gas.boundaries]", ob);
+      for (int f = 0; f < 6; ++f) {
+        const toml::table* face = rb.table(kFaces[f]);
+        if (!face) continue;
+        if (f / 2 >= s.dimensions) rb.fail(kFaces[f], "this face does not exist in a 2-D scene");
+        if (s.periodic[f / 2]) rb.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no boundary faces");
+        std::string type = "wall";
+        if (auto tn = face->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
+        toml::table of;
+        TableReader rf(*face, schema::table("gas.boundaries.*"), file_, std::string("[gas.boundaries] ") + kFaces[f], of, type);
+        GasBoundarySpec bs;
+        bs.type = rf.string("type");
+        if (bs.type == "mass_inflow") bs.velocity = rf.number("velocity");
+        if (bs.type == "pressure") bs.pressure = rf.number("pressure");
+        g.boundaries[f] = bs;
+        ob.insert_or_assign(kFaces[f], std::move(of));
+      }
+      gout.insert_or_assign("boundaries", std::move(ob));
+    }
+    if (const toml::table* d = r.table("drive")) {
+      toml::table od;
+      TableReader rd(*d, schema::table("gas.drive"), file_, "[gas.drive]", od);
+      g.has_drive = true;
+      g.drive_axis = axis_index(rd.string("axis"));
+      if (g.drive_axis >= s.dimensions || !s.periodic[g.drive_axis])
+        rd.fail("axis", "the drive axis must be a periodic axis of the domain");
+      g.drive_superficial_velocity = rd.number("superficial_velocity");
+      gout.insert_or_assign("drive", std::move(od));
+    }
+    s.gas = g;
+  }
+
+  void read_bodies(const toml::table& root, Scene& s) {
+    const toml::array* arr = table_array(root, "bodies");
+    if (!arr) return;
+    toml::array out;
+    int i = 0;
+    for (const auto& e : *arr) {
+      ++i;
+      toml::table o;
+      std::string where = "[[bodies]] #" + std::to_string(i);
+      TableReader r(*e.as_table(), schema::table("bodies[]"), file_, where, o);
+      BodySpec b;
+      b.name = r.string("name");
+      for (const auto& other : s.bodies)
+        if (other.name == b.name) r.fail("name", "another body has this name");
+      b.material = material(r, "material", r.string("material"), s);
+      auto surface = r.string_opt("surface");
+      const toml::table* shape = r.table("shape");
+      if (surface.has_value() == (shape != nullptr)) r.fail_table("give exactly one of surface (an STL file) or shape");
+      if (surface) {
+        fs::path f(*surface);
+        if (f.is_relative()) f = dir_ / f;
+        if (!fs::exists(f)) r.fail("surface", "file not found: " + f.string());
+        b.surface = f.string();
+        b.units = r.string("units");
+      } else {
+        std::string type;
+        if (auto tn = shape->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
+        toml::table os;
+        TableReader rs(*shape, schema::table("bodies[].shape"), file_, where + " shape", os, type);
+        b.shape_type = rs.string("type");
+        if (b.shape_type == "sphere" || b.shape_type == "cylinder") b.radius = rs.number("radius");
+        if (b.shape_type == "cylinder") {
+          b.axis = to3(rs.numbers("axis", 3));
+          b.length = rs.number("length");
+        }
+        if (b.shape_type == "box") {
+          b.half_extents = to3(rs.numbers("half_extents", 3));
+          for (double h : b.half_extents)
+            if (!(h > 0)) rs.fail("half_extents", "each half extent must be > 0 m");
+        }
+        r.record("shape", std::move(os));
+      }
+      b.invert = r.boolean("invert");
+      b.position = to3(r.numbers("position", s.dimensions));
+      const toml::node* m = r.node("motion");
+      if (!m || m->is_string()) {
+        b.motion = r.string("motion");
+      } else if (m->is_table()) {
+        std::string type;
+        if (auto tn = m->as_table()->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
+        toml::table om;
+        TableReader rm(*m->as_table(), schema::table("bodies[].motion"), file_, where + " motion", om, type);
+        b.motion = rm.string("type");
+        if (b.motion == "sinusoidal") {
+          b.direction = to3(rm.numbers("direction", s.dimensions));
+          b.amplitude = rm.number("amplitude");
+          b.frequency = rm.number("frequency");
+        } else if (b.motion == "rotating") {
+          b.rotation_axis = to3(rm.numbers("axis", 3));
+          b.angular_velocity = rm.number("angular_velocity");
+        } else {
+          b.density = rm.number("density");
+        }
+        r.record("motion", std::move(om));
+      } else {
+        r.fail("motion", "must be \"fixed\" or a table { type = ..., ... }");
+      }
+      s.bodies.push_back(b);
+      out.push_back(std::move(o));
+    }
+    out_.insert_or_assign("bodies", std::move(out));
+  }
+
+  void read_probes(const toml::table& root, Scene& s) {
+    const toml::array* arr = table_array(root, "probes");
+    if (!arr) return;
+    toml::array out;
+    int i = 0;
+    for (const auto& e : *arr) {
+      ++i;
+      toml::table o;
+      std::string type;
+      if (auto tn = e.as_table()->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
+      std::string where = "[[probes]] #" + std::to_string(i);
+      TableReader r(*e.as_table(), schema::table("probes[]"), file_, where, o, type);
+      ProbeSpec p;
+      p.name = r.string("name");
+      for (const auto& other : s.probes)
+        if (other.name == p.name) r.fail("name", "another probe has this name");
+      if (p.name.empty() || p.name.find('/') != std::string::npos) r.fail("name", "must be a file name without '/'");
+      p.type = r.string("type");
+      p.interval = r.number("interval");
+      if (p.type == "trace") {
+        p.ids = r.integers("ids");
+        if (p.ids.empty()) r.fail("ids", "needs at least one particle id");
+      } else if (p.type == "relative_height") {
+        auto m = r.strings("materials");
+        if (m.size() != 2) r.fail("materials", "needs exactly two material names");
+        for (const auto& n : m) p.materials.push_back(material(r, "materials", n, s));
+      } else if (p.type == "velocity_histogram") {
+        p.component = r.string("component");
+        if (axis_index(p.component) >= s.dimensions && p.component != "magnitude")
+          r.fail("component", "this axis does not exist in a 2-D scene");
+        p.bin_width = r.number("bin_width");
+        p.from = r.number("from");
+        if (p.from < 0 || p.from >= s.end_time) r.fail("from", "must be in [0, end_time)");
+      } else if (p.type == "pressure_drop") {
+        p.axis = axis_index(r.string("axis"));
+        p.from = r.number("from");
+        p.to = r.number("to");
+      } else if (p.type == "gas_point") {
+        p.point = to3(r.numbers("point", s.dimensions));
+      } else if (p.type == "body" || p.type == "annulus_void_fraction" || p.type == "residence_index") {
+        p.body = r.string("body");
+        if (p.type != "body") p.thickness = r.number("thickness");
+        if (p.type == "annulus_void_fraction") p.split = r.string("split");
+      }
+      bool gas_probe = p.type == "gas_point" || p.type == "pressure_drop" || p.type == "gas_mass" ||
+                       p.type == "annulus_void_fraction";
+      if (gas_probe && !root.contains("gas"))
+        r.fail("type", "\"" + p.type + "\" measures the gas, and this scene has no [gas] table");
+      s.probes.push_back(p);
+      out.push_back(std::move(o));
+    }
+    out_.insert_or_assign("probes", std::move(out));
+  }
+
+  void read_output(const toml::table& root, Scene& s) {
+    static const toml::table empty;
+    {
+      const toml::table& t = root.contains("output") ? need_table(root, "output") : empty;
+      TableReader r(t, schema::table("output"), file_, "[output]", out_table("output"));
+      s.output.interval = r.number("interval");
+      s.output.checkpoint_interval = r.number("checkpoint_interval");
+    }
+    const toml::table& t = root.contains("render") ? need_table(root, "render") : empty;
+    TableReader r(t, schema::table("render"), file_, "[render]", out_table("render"));
+    s.render.frames = r.boolean("frames");
+    s.render.color_by = r.string("color_by");
+    s.render.bands = static_cast<int>(r.integer("bands"));
+    s.render.field = r.string("field");
+    s.render.arrows = static_cast<int>(r.integer("arrows"));
+  }
+
+  // Every material pair that can touch needs a [[contacts]] entry.
+  void check_pairs(const Scene& s) {
+    std::set<int> used;
+    for (const auto& p : s.species) used.insert(p.material);
+    std::vector<int> others(used.begin(), used.end());
+    if (s.wall_material >= 0) others.push_back(s.wall_material);
+    for (const auto& b : s.bodies) others.push_back(b.material);
+    for (int a : used)
+      for (int b : others)
+        if (!s.contact(a, b))
+          throw InputError(at(file_, 0) + "no [[contacts]] entry for the material pair (\"" +
+                           s.materials[a].name + "\", \"" + s.materials[b].name +
+                           "\"), which can touch in this scene; add\n  [[contacts]]\n  pair = [\"" +
+                           s.materials[a].name + "\", \"" + s.materials[b].name +
+                           "\"]\n  friction = ...\n  damping = ...");
+  }
+
+  std::string file_;
+  fs::path dir_;
+  toml::table out_;
+  std::optional<std::string> wall_material_;
+  int wall_line_ = 0;
+  std::vector<int> contact_lines_;
+};
+
+}  // namespace
+
+Scene load_scene_text(const std::string& text, const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(at(path, static_cast<int>(e.source().begin.line)) + "not valid TOML: " +
+                     std::string(e.description()));
+  }
+  return Loader(path).run(root);
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the scene file (does it exist?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_scene_text(ss.str(), path);
+}
+
+}  // namespace ibdem

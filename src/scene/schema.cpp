@@ -1,0 +1,258 @@
+// The scene schema, declared once: every key's type, unit, default, range
+// and meaning. See include/ibdem/scene/schema.hpp.
+#include "ibdem/scene/schema.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace ibdem::schema {
+
+std::string_view type_name(Type t) {
+  switch (t) {
+    case Type::Number: return "number";
+    case Type::Integer: return "integer";
+    case Type::Boolean: return "boolean";
+    case Type::String: return "string";
+    case Type::NumberArray: return "array of numbers";
+    case Type::IntegerArray: return "array of integers";
+    case Type::StringArray: return "array of strings";
+    case Type::Table: return "table";
+    case Type::NumberOrString: return "number or string";
+    case Type::NumberOrTable: return "number or table";
+    case Type::StringOrTable: return "string or table";
+  }
+  return "?";
+}
+
+bool Range::contains(double v) const {
+  if (v < min || (min_open && v == min)) return false;
+  if (v > max || (max_open && v == max)) return false;
+  return true;
+}
+
+static std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string Range::describe() const {
+  const bool lo = min > -kInf, hi = max < kInf;
+  if (lo && hi)
+    return std::string("in ") + (min_open ? "(" : "[") + num(min) + ", " + num(max) + (max_open ? ")" : "]");
+  if (lo) return std::string(min_open ? "> " : ">= ") + num(min);
+  if (hi) return std::string(max_open ? "< " : "<= ") + num(max);
+  return "any value";
+}
+
+const Key* TableSpec::find(std::string_view name) const {
+  for (const auto& k : keys)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+namespace {
+
+constexpr Range positive{0.0, kInf, true, false};
+constexpr Range non_negative{0.0, kInf, false, false};
+constexpr Range unit_interval{0.0, 1.0, false, false};
+constexpr Range any{};
+
+std::vector<TableSpec> build() {
+  using T = Type;
+  std::vector<TableSpec> s;
+
+  s.push_back({"scene", "What the scene is and how long it runs.", {
+      {"name", T::String, "-", "", any, {}, "name of the scene; the default output folder is runs/<name>"},
+      {"dimensions", T::Integer, "-", "", {2, 3}, {}, "2: particles move in the x-y plane, gas on an nx x ny grid; 3: full 3-D"},
+      {"end_time", T::Number, "s", "", positive, {}, "simulated time after set-up"},
+      {"seed", T::Integer, "-", "1", {0, 9.0e15}, {}, "seed of the random generator (insertion, diameters)"},
+  }});
+
+  s.push_back({"domain", "The box the particles (and the gas) live in.", {
+      {"lower", T::NumberArray, "m", "", any, {}, "lower corner [x, y(, z)]"},
+      {"upper", T::NumberArray, "m", "", any, {}, "upper corner [x, y(, z)], each above lower"},
+      {"periodic", T::StringArray, "-", "[]", any, {"x", "y", "z"}, "axes periodic for particles and gas"},
+      {"gravity", T::NumberArray, "m/s^2", "", any, {}, "gravitational acceleration [gx, gy(, gz)]"},
+      {"depth", T::Number, "m", "none", positive, {}, "2-D only: slab depth for volume fractions (default: mean particle diameter)"},
+      {"wall_material", T::String, "-", "none", any, {}, "material of the flat walls on non-periodic faces (required if there are any)"},
+  }});
+
+  s.push_back({"materials.*", "A material, named by its table: [materials.glass].", {
+      {"density", T::Number, "kg/m^3", "", positive, {}, "density"},
+      {"youngs_modulus", T::Number, "Pa", "", positive, {}, "Young's modulus E"},
+      {"poisson_ratio", T::Number, "-", "", {-1.0, 0.5, true, true}, {}, "Poisson's ratio"},
+  }});
+
+  s.push_back({"contacts[]", "Contact parameters of one material pair; every pair that can touch needs one.", {
+      {"pair", T::StringArray, "-", "", any, {}, "the two materials, e.g. [\"glass\", \"steel\"]"},
+      {"friction", T::Number, "-", "", non_negative, {}, "Coulomb friction coefficient mu"},
+      {"damping", T::Number, "-", "0.0", {0.0, 1.0, false, true}, {}, "damping coefficient beta of Eqs. 34-35"},
+  }});
+
+  s.push_back({"particles[]", "One particle species: inserted at random, or read from a file.", {
+      {"material", T::String, "-", "", any, {}, "material name"},
+      {"count", T::Integer, "-", "none", {1, 1.0e9}, {}, "number of particles to insert (with insert)"},
+      {"diameter", T::NumberOrTable, "m", "none", positive, {}, "diameter, or { mean, std } (Gaussian, cut at 3 std); required with insert", "particles[].diameter"},
+      {"insert", T::Table, "-", "none", any, {}, "region for random, non-overlapping insertion", "particles[].insert"},
+      {"file", T::String, "-", "none", any, {}, "CSV file with columns x,y[,z],vx,vy[,vz],diameter, relative to the scene file"},
+      {"velocity", T::NumberArray, "m/s", "none", any, {}, "initial velocity of every inserted particle (default: at rest)"},
+      {"angular_velocity", T::NumberArray, "rad/s", "none", any, {}, "initial angular velocity of every particle ([wz] in 2-D)"},
+      {"settle", T::Boolean, "-", "false", any, {}, "pluviate under gravity, gas off, until at rest, before t = 0"},
+  }});
+  s.push_back({"particles[].diameter", "A Gaussian diameter distribution, cut at 3 standard deviations.", {
+      {"mean", T::Number, "m", "", positive, {}, "mean diameter"},
+      {"std", T::Number, "m", "0.0", non_negative, {}, "standard deviation (below mean / 3)"},
+  }});
+  s.push_back({"particles[].insert", "Insertion region; defaults to the domain.", {
+      {"lower", T::NumberArray, "m", "", any, {}, "lower corner"},
+      {"upper", T::NumberArray, "m", "", any, {}, "upper corner"},
+  }});
+
+  s.push_back({"dem", "The discrete element method (Eqs. 1-2, 34-36).", {
+      {"time_step", T::NumberOrString, "s", "\"auto\"", positive, {"auto"}, "\"auto\" = rayleigh_fraction x Rayleigh step, or seconds (at most the Rayleigh step)"},
+      {"rayleigh_fraction", T::Number, "-", "0.2", {0.0, 1.0, true, false}, {}, "fraction of the Rayleigh time step used by \"auto\""},
+      {"skin", T::Number, "-", "0.3", {0.0, 5.0, true, false}, {}, "neighbor-list skin as a fraction of the smallest particle radius"},
+      {"sort_interval", T::Integer, "-", "1", {0, 1.0e9}, {}, "cell-sort particles every N neighbor-list rebuilds (0 = never)"},
+      {"settle_speed", T::Number, "m/s", "0.005", positive, {}, "settling ends when the rms particle speed falls below this"},
+      {"settle_max_time", T::Number, "s", "0.5", positive, {}, "settling stops (with a warning) after this simulated time"},
+      {"max_overlap", T::Number, "-", "0.1", {0.0, 1.0, true, false}, {}, "the run stops if an overlap exceeds this fraction of the smaller radius"},
+  }});
+
+  s.push_back({"gas", "The gas (Eqs. 3-12, 18-22); absent: vacuum.", {
+      {"cells", T::IntegerArray, "-", "", any, {}, "[nx, ny] or [nx, ny, nz]"},
+      {"pressure", T::Number, "Pa", "101325.0", positive, {}, "initial pressure"},
+      {"temperature", T::Number, "K", "293.0", positive, {}, "gas temperature (isothermal)"},
+      {"molar_mass", T::Number, "kg/mol", "0.0288", positive, {}, "molar mass M_f of Eq. 12"},
+      {"viscosity", T::Number, "Pa s", "1.8e-5", positive, {}, "shear viscosity"},
+      {"bulk_viscosity", T::Number, "Pa s", "0.0", non_negative, {}, "bulk viscosity"},
+      {"time_step", T::Number, "s", "1e-6", positive, {}, "gas time step, rounded to a whole number of DEM steps"},
+      {"drag", T::String, "-", "\"di_felice\"", any, {"di_felice"}, "drag law (Eq. 5)"},
+      {"tolerance", T::Number, "-", "1e-6", positive, {}, "continuity residual for the SIMPLE loop"},
+      {"max_iterations", T::Integer, "-", "50", {1, 1.0e6}, {}, "SIMPLE iterations per gas step at most"},
+      {"boundaries", T::Table, "-", "none", any, {}, "boundary condition of each non-periodic face", "gas.boundaries"},
+      {"drive", T::Table, "-", "none", any, {}, "periodic flow held at a mass flow rate", "gas.drive"},
+  }});
+  s.push_back({"gas.boundaries", "Each non-periodic face: x_lower ... z_upper; faces not given are walls.", {
+      {"x_lower", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+      {"x_upper", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+      {"y_lower", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+      {"y_upper", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+      {"z_lower", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+      {"z_upper", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
+  }});
+  s.push_back({"gas.boundaries.*", "One face of the gas domain.", {
+      {"type", T::String, "-", "\"wall\"", any, {"mass_inflow", "outflow", "pressure", "wall", "slip"}, "boundary type"},
+      {"velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density", "", {"mass_inflow"}},
+      {"pressure", T::Number, "Pa", "", positive, {}, "fixed pressure", "", {"pressure"}},
+  }});
+  s.push_back({"gas.drive", "A periodic flow held at a given mass flow rate.", {
+      {"axis", T::String, "-", "", any, {"x", "y", "z"}, "periodic axis of the flow"},
+      {"superficial_velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density"},
+  }});
+
+  s.push_back({"bodies[]", "A large solid object (LSO) of the immersed boundary method.", {
+      {"name", T::String, "-", "", any, {}, "name, used by probes"},
+      {"material", T::String, "-", "", any, {}, "material (for particle contacts)"},
+      {"surface", T::String, "-", "none", any, {}, "closed STL file, relative to the scene file"},
+      {"units", T::String, "-", "\"m\"", any, {"m", "mm"}, "scale of the STL coordinates"},
+      {"shape", T::Table, "-", "none", any, {}, "analytic shape instead of an STL surface", "bodies[].shape"},
+      {"invert", T::Boolean, "-", "false", any, {}, "true: the solid is outside the surface (a container)"},
+      {"position", T::NumberArray, "m", "", any, {}, "position of the body's origin"},
+      {"motion", T::StringOrTable, "-", "\"fixed\"", any, {"fixed"}, "\"fixed\" or a motion table", "bodies[].motion"},
+  }});
+  s.push_back({"bodies[].shape", "Analytic shape.", {
+      {"type", T::String, "-", "", any, {"sphere", "cylinder", "box"}, "shape"},
+      {"radius", T::Number, "m", "", positive, {}, "radius", "", {"sphere", "cylinder"}},
+      {"axis", T::NumberArray, "-", "[0.0, 0.0, 1.0]", any, {}, "cylinder axis", "", {"cylinder"}},
+      {"length", T::Number, "m", "", positive, {}, "cylinder length", "", {"cylinder"}},
+      {"half_extents", T::NumberArray, "m", "", any, {}, "box half extents", "", {"box"}},
+  }});
+  s.push_back({"bodies[].motion", "Prescribed or free motion.", {
+      {"type", T::String, "-", "", any, {"sinusoidal", "rotating", "free"}, "motion law"},
+      {"direction", T::NumberArray, "-", "", any, {}, "direction of oscillation (Eqs. 30, 33)", "", {"sinusoidal"}},
+      {"amplitude", T::Number, "m", "", non_negative, {}, "amplitude A", "", {"sinusoidal"}},
+      {"frequency", T::Number, "Hz", "", positive, {}, "frequency f", "", {"sinusoidal"}},
+      {"axis", T::NumberArray, "-", "", any, {}, "rotation axis", "", {"rotating"}},
+      {"angular_velocity", T::Number, "rad/s", "", any, {}, "angular velocity", "", {"rotating"}},
+      {"density", T::Number, "kg/m^3", "", positive, {}, "density (Eqs. 28-29)", "", {"free"}},
+  }});
+
+  s.push_back({"probes[]", "What the run measures; each writes probes/<name>.csv.", {
+      {"name", T::String, "-", "", any, {}, "name, also the CSV file name"},
+      {"type", T::String, "-", "", any,
+       {"trace", "relative_height", "velocity_histogram", "body", "gas_point", "pressure_drop",
+        "gas_mass", "annulus_void_fraction", "residence_index"}, "what to measure"},
+      {"interval", T::Number, "s", "1e-3", non_negative, {}, "time between samples; 0 = every DEM step"},
+      {"ids", T::IntegerArray, "-", "", any, {}, "particle ids", "", {"trace"}},
+      {"materials", T::StringArray, "-", "", any, {}, "[first, second]: mean height of first minus second", "", {"relative_height"}},
+      {"component", T::String, "-", "\"magnitude\"", any, {"x", "y", "z", "magnitude"}, "velocity component", "", {"velocity_histogram"}},
+      {"bin_width", T::Number, "m/s", "", positive, {}, "bin width", "", {"velocity_histogram"}},
+      {"from", T::Number, "s|m", "", any, {}, "velocity_histogram: start of the time average (s); pressure_drop: first plane (m)", "", {"velocity_histogram", "pressure_drop"}},
+      {"to", T::Number, "m", "", any, {}, "second plane", "", {"pressure_drop"}},
+      {"axis", T::String, "-", "", any, {"x", "y", "z"}, "axis of the planes", "", {"pressure_drop"}},
+      {"body", T::String, "-", "", any, {}, "body name", "", {"body", "annulus_void_fraction", "residence_index"}},
+      {"thickness", T::Number, "m", "", positive, {}, "annulus thickness", "", {"annulus_void_fraction", "residence_index"}},
+      {"split", T::String, "-", "\"top_bottom\"", any, {"top_bottom", "left_right"}, "halves of the annulus", "", {"annulus_void_fraction"}},
+      {"point", T::NumberArray, "m", "", any, {}, "sampling point", "", {"gas_point"}},
+  }});
+
+  s.push_back({"output", "What the run writes besides report.json and probes.", {
+      {"interval", T::Number, "s", "1e-3", non_negative, {}, "time between VTK frames; 0 = none"},
+      {"checkpoint_interval", T::Number, "s", "0.01", non_negative, {}, "time between checkpoints; 0 = only at the end"},
+  }});
+
+  s.push_back({"render", "Defaults for `ibdem render`, and frames written during a run.", {
+      {"frames", T::Boolean, "-", "false", any, {}, "render PNG frames during the run"},
+      {"color_by", T::String, "-", "\"band\"", any, {"band", "material", "speed"}, "particle colouring"},
+      {"bands", T::Integer, "-", "4", {1, 1000}, {}, "number of initial height bands"},
+      {"field", T::String, "-", "\"void_fraction\"", any, {"void_fraction", "pressure", "speed", "none"}, "gas field drawn under the particles"},
+      {"arrows", T::Integer, "-", "4", {0, 1000}, {}, "gas velocity arrows averaged over N x N cells; 0 = none"},
+  }});
+  return s;
+}
+
+}  // namespace
+
+const std::vector<TableSpec>& tables() {
+  static const std::vector<TableSpec> all = build();
+  return all;
+}
+
+const TableSpec& table(std::string_view path) {
+  for (const auto& t : tables())
+    if (t.path == path) return t;
+  throw std::logic_error("schema: no table " + std::string(path));
+}
+
+std::string describe() {
+  std::ostringstream o;
+  o << "# Scene file reference\n\nGenerated by `ibdem --help-scene` from the schema "
+       "(src/scene/schema.cpp). Units are SI. A key without a default is required.\n";
+  for (const auto& t : tables()) {
+    o << "\n## [" << t.path << "]\n\n" << t.help << "\n\n";
+    o << "| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+    for (const auto& k : t.keys) {
+      std::string range = (k.type == Type::Number || k.type == Type::Integer ||
+                           k.type == Type::NumberOrString || k.type == Type::NumberOrTable)
+                              ? k.range.describe() : "";
+      if (!k.choices.empty()) {
+        std::string c;
+        for (const auto& ch : k.choices) c += (c.empty() ? "" : ", ") + ("\"" + ch + "\"");
+        range = range.empty() || range == "any value" ? "one of " + c : range + "; or one of " + c;
+      }
+      std::string help = k.help;
+      if (!k.only_for.empty()) {
+        std::string f;
+        for (const auto& x : k.only_for) f += (f.empty() ? "" : ", ") + x;
+        help += " (type = " + f + ")";
+      }
+      o << "| `" << k.name << "` | " << type_name(k.type) << " | " << k.unit << " | "
+        << (k.required() ? "required" : k.default_ == "none" ? "-" : "`" + k.default_ + "`") << " | "
+        << range << " | " << help << " |\n";
+    }
+  }
+  return o.str();
+}
+
+}  // namespace ibdem::schema
