@@ -1,1 +1,35 @@
+# Tests in tiers (docs/style.md): unit (tiny), verification (analytic and
+# literature numbers, data under verification/data with their sources).
+# Slow ones carry the ctest label "validation" and stay out of .ci/run's
+# default selection.
+add_library(ibdem_test_main STATIC test_main.cpp)
+target_link_libraries(ibdem_test_main PUBLIC Catch2::Catch2)
 
+function(ibdem_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ibdem_core ibdem_test_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+      IBDEM_BINARY="$<TARGET_FILE:ibdem>"
+      IBDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
+      IBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set(label ${T_LABEL})
+  if(NOT label)
+    set(label default)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS ${label})
+  if(T_TIMEOUT)
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  endif()
+endfunction()
+
+ibdem_test(unit_contact_law SOURCES unit/contact_law.cpp)
+ibdem_test(unit_neighbor_list SOURCES unit/neighbor_list.cpp)
+ibdem_test(unit_scene_errors SOURCES unit/scene_errors.cpp)
+add_dependencies(unit_scene_errors ibdem)
+ibdem_test(verification_chung_ooi SOURCES verification/chung_ooi.cpp)
+ibdem_test(verification_rolling SOURCES verification/rolling.cpp)
+ibdem_test(verification_energy SOURCES verification/energy_conservation.cpp TIMEOUT 600)
+ibdem_test(verification_threads SOURCES verification/thread_consistency.cpp)

@@ -29,7 +29,7 @@ DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box
       wall_material_(wall_material), g_(gravity), s_(settings) {
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
-  nl_.configure(box_, rmax, s_.skin);
+  nl_.configure(box_, rmax, s_.skin, p_.size());
   wall_hist_.assign(walls_.size(), std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
   deferred_.resize(std::max(1, s_.threads));
   rebuild();

@@ -9,7 +9,7 @@
 namespace ibdem {
 
 template <int D>
-void NeighborList<D>::configure(const Box& box, double max_radius, double skin) {
+void NeighborList<D>::configure(const Box& box, double max_radius, double skin, std::size_t expected_particles) {
   box_ = box;
   skin_ = skin;
   cell_ = 2.0 * max_radius + skin;
@@ -17,8 +17,17 @@ void NeighborList<D>::configure(const Box& box, double max_radius, double skin) 
     nc_[k] = 1;
     len_[k] = box.length(k);
   }
+  // Cells no smaller than the cut-off; a sparse box gets larger cells so
+  // that the cell count stays near the particle count.
+  double cell = cell_;
+  for (;;) {
+    double total = 1;
+    for (int k = 0; k < D; ++k) total *= std::max(1.0, std::floor(box.length(k) / cell));
+    if (total <= std::max<double>(4096, 4.0 * expected_particles)) break;
+    cell *= 1.25;
+  }
   for (int k = 0; k < D; ++k) {
-    nc_[k] = std::max(1, static_cast<int>(std::floor(box.length(k) / cell_)));
+    nc_[k] = std::max(1, static_cast<int>(std::floor(box.length(k) / cell)));
     if (box.periodic[k] && nc_[k] < 3)
       throw InputError(std::string("[domain] periodic axis ") + "xyz"[k] + " is " + std::to_string(box.length(k)) +
                        " m long, less than three particle diameters plus skin (" + std::to_string(3 * cell_) +

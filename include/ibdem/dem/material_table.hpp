@@ -18,6 +18,8 @@ class MaterialTable {
  public:
   MaterialTable() = default;
   explicit MaterialTable(const Scene& s);
+  // n x n pair properties, row-major (tests and tools).
+  MaterialTable(int n, std::vector<PairProps> props) : n_(n), props_(std::move(props)) {}
   const PairProps& operator()(int a, int b) const { return props_[a * n_ + b]; }
   int count() const { return n_; }
 

@@ -22,7 +22,7 @@ class NeighborList {
  public:
   // cell >= the largest pair cut-off (2 R_max + skin). Throws InputError if
   // a periodic axis is shorter than three cells.
-  void configure(const Box& box, double max_radius, double skin);
+  void configure(const Box& box, double max_radius, double skin, std::size_t expected_particles = 0);
 
   // Wraps periodic positions into the box, then lists every pair closer
   // than R_i + R_j + skin. Records positions for needs_rebuild().

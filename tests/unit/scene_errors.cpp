@@ -1,0 +1,169 @@
+// Bad scene input: each class of mistake gives exit code 2 and a message
+// naming the file, the line, the key and what would be right. Runs the
+// real binary, as a user would.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBase = R"([scene]
+name = "t"
+dimensions = 2
+end_time = 1e-5
+
+[domain]
+lower = [0.0, 0.0]
+upper = [0.002, 0.002]
+gravity = [0.0, -9.81]
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 20
+diameter = 100e-6
+)";
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result ibdem(const std::string& args) {
+  const std::string cmd = std::string(IBDEM_BINARY) + " " + args + " 2>&1";
+  FILE* f = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) out.append(buf, n);
+  const int st = pclose(f);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string write_scene(const std::string& name, const std::string& text) {
+  fs::create_directories("scene_errors");
+  const std::string path = "scene_errors/" + name + ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+// Checks exit code 2 and that the message holds every fragment.
+void expect_error(const std::string& name, const std::string& text, std::initializer_list<std::string> fragments,
+                  const std::string& command = "check") {
+  const std::string path = write_scene(name, text);
+  const Result r = ibdem(command + " " + path);
+  INFO(r.out);
+  CHECK(r.code == 2);
+  CHECK(r.out.find(path) != std::string::npos);
+  for (const auto& f : fragments) CHECK(r.out.find(f) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("a valid scene checks and runs", "[unit][scene]") {
+  const std::string path = write_scene("valid", kBase);
+  const Result c = ibdem("check " + path);
+  INFO(c.out);
+  CHECK(c.code == 0);
+  const Result r = ibdem("run " + path + " --out scene_errors/valid_run --quiet --threads 1");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::exists("scene_errors/valid_run/report.json"));
+  CHECK(fs::exists("scene_errors/valid_run/scene.resolved.toml"));
+}
+
+TEST_CASE("unknown key: named with its line and the known keys", "[unit][scene]") {
+  expect_error("unknown_key", replace(kBase, "density = 2500.0", "density = 2500.0\ndensty = 1.0"),
+               {":14:", "densty", "not a known key", "youngs_modulus"});
+  expect_error("unknown_table", kBase + "\n[solver]\nx = 1\n", {"unknown table or key 'solver'"});
+}
+
+TEST_CASE("wrong type", "[unit][scene]") {
+  expect_error("wrong_type", replace(kBase, "count = 20", "count = \"twenty\""),
+               {":24:", "count", "wrong type", "integer"});
+  expect_error("wrong_type_bool", replace(kBase, "diameter = 100e-6", "diameter = 100e-6\nsettle = 1"),
+               {"settle", "true or false"});
+}
+
+TEST_CASE("value out of range", "[unit][scene]") {
+  expect_error("range_density", replace(kBase, "density = 2500.0", "density = -2500.0"),
+               {":13:", "density", "out of range", "> 0 kg/m^3"});
+  expect_error("range_poisson", replace(kBase, "poisson_ratio = 0.3", "poisson_ratio = 0.7"),
+               {"poisson_ratio", "out of range"});
+  expect_error("range_dimensions", replace(kBase, "dimensions = 2", "dimensions = 4"), {"dimensions", "in [2, 3]"});
+  expect_error("range_upper", replace(kBase, "upper = [0.002, 0.002]", "upper = [0.002, -0.002]"),
+               {"upper y must be above lower y"});
+  expect_error("axes_count", replace(kBase, "gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 0.0]"),
+               {"gravity", "exactly 2 numbers"});
+}
+
+TEST_CASE("missing file", "[unit][scene]") {
+  expect_error("missing_file", replace(kBase, "count = 20\ndiameter = 100e-6", "file = \"no_such.csv\""),
+               {"file", "file not found", "no_such.csv"});
+  const Result r = ibdem("check scene_errors/does_not_exist.toml");
+  CHECK(r.code == 2);
+  CHECK(r.out.find("does_not_exist.toml") != std::string::npos);
+}
+
+TEST_CASE("contacts missing for a material pair", "[unit][scene]") {
+  const std::string two = replace(kBase, "wall_material = \"glass\"", "wall_material = \"steel\"") +
+                          "\n[materials.steel]\ndensity = 7900.0\nyoungs_modulus = 210e9\npoisson_ratio = 0.29\n";
+  expect_error("missing_pair", two, {"no [[contacts]] entry", "\"glass\", \"steel\"", "friction = ..."});
+}
+
+TEST_CASE("particles inserted outside the domain", "[unit][scene]") {
+  expect_error("insert_outside",
+               kBase + "insert = { lower = [0.0, 0.0], upper = [0.003, 0.001] }\n",
+               {"insert", "leaves the domain along x"});
+  // A particle file with a particle outside.
+  fs::create_directories("scene_errors");
+  std::ofstream("scene_errors/outside.csv") << "x,y,vx,vy,diameter\n0.001,0.001,0,0,1e-4\n0.005,0.001,0,0,1e-4\n";
+  expect_error("file_outside", replace(kBase, "count = 20\ndiameter = 100e-6", "file = \"outside.csv\""),
+               {"particle 2", "outside the domain"}, "run");
+}
+
+TEST_CASE("a time step above the Rayleigh step is refused with the limit", "[unit][scene]") {
+  expect_error("dt_too_large", kBase + "\n[dem]\ntime_step = 1e-6\n",
+               {"time_step = 1e-06 s is above the Rayleigh time step", "Use time_step <="});
+  expect_error("dt_too_large_run", kBase + "\n[dem]\ntime_step = 1e-6\n", {"Rayleigh"}, "run");
+}
+
+TEST_CASE("invalid TOML and missing required keys", "[unit][scene]") {
+  expect_error("bad_toml", replace(kBase, "end_time = 1e-5", "end_time = = 1e-5"), {":4:", "not valid TOML"});
+  expect_error("missing_key", replace(kBase, "end_time = 1e-5\n", ""), {"[scene]", "missing required key 'end_time'"});
+  expect_error("too_dense", replace(kBase, "count = 20", "count = 2000"), {"could place only", "of 2000"}, "run");
+}
+
+TEST_CASE("command-line errors exit with 2", "[unit][cli]") {
+  CHECK(ibdem("frobnicate").code == 2);
+  CHECK(ibdem("run").code == 2);
+  const std::string path = write_scene("cli", kBase);
+  CHECK(ibdem("run " + path + " --threads zero").code == 2);
+  CHECK(ibdem("run " + path + " --bogus").code == 2);
+  const Result v = ibdem("--version");
+  CHECK(v.code == 0);
+  CHECK(v.out.find("VTK 9.1") != std::string::npos);
+  CHECK(ibdem("--help").code == 0);
+  CHECK(ibdem("--help-scene").out.find("youngs_modulus") != std::string::npos);
+}
