@@ -156,11 +156,14 @@ void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p) {
           x[a] = fp.x[a];
           v[a] = fp.v[a];
           const double r = 0.5 * fp.diameter;
+          // A settled particle may press into a wall, by less than max_overlap.
+          const double in = r * (1 - s.dem.max_overlap);
           const bool inside = s.periodic[a] ? (x[a] >= s.lower[a] && x[a] <= s.upper[a])
-                                            : (x[a] - r >= s.lower[a] - 1e-9 * r && x[a] + r <= s.upper[a] + 1e-9 * r);
+                                            : (x[a] - in >= s.lower[a] && x[a] + in <= s.upper[a]);
           if (!inside)
             throw InputError(where + ": particle " + std::to_string(row) + " of " + sp.file + " at " + "xyz"[a] +
-                             " = " + std::to_string(x[a]) + " lies outside the domain (or crosses a wall)");
+                             " = " + std::to_string(x[a]) + " m lies outside the domain, or overlaps a wall by more "
+                             "than [dem] max_overlap of its radius");
         }
         p.add(x, v, w0, 0.5 * fp.diameter, m.density, sp.material, next_id++);
       }

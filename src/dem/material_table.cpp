@@ -1,5 +1,7 @@
 #include "ibdem/dem/material_table.hpp"
 
+#include <cmath>
+
 namespace ibdem {
 
 PairProps pair_props(const MaterialSpec& a, const MaterialSpec& b, double friction, double damping) {
@@ -9,6 +11,7 @@ PairProps pair_props(const MaterialSpec& a, const MaterialSpec& b, double fricti
   const double ga = a.youngs_modulus / (2 * (1 + a.poisson_ratio));
   const double gb = b.youngs_modulus / (2 * (1 + b.poisson_ratio));
   p.g_star = 1.0 / ((2 - a.poisson_ratio) / ga + (2 - b.poisson_ratio) / gb);
+  p.kt_kn_sqrt = std::sqrt(4.0 * p.g_star / p.e_star);
   p.friction = friction;
   p.damping = damping;
   return p;

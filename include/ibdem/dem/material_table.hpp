@@ -12,6 +12,7 @@ struct PairProps {
   double g_star = 0;    // 1/G* = (2-v1)/G1 + (2-v2)/G2 (Mindlin)
   double friction = 0;  // mu
   double damping = 0;   // beta of Eqs. 34-35
+  double kt_kn_sqrt = 0;  // sqrt(K_t / K_n) = sqrt(8 G* a / (2 E* a)), for Eq. 35 from Eq. 34
 };
 
 class MaterialTable {

@@ -33,14 +33,16 @@ inline Force<D> evaluate(const Kinematics<D>& k, const PairMass& pm, const PairP
                          TangentialHistory<D>& h, double dt) {
   const HertzState hz = hertz(k.overlap, pm.r_eff, p.e_star);
   const double vn = dot(k.v_rel, k.n);  // > 0: approaching
+  const double cn = damping_coefficient(p.damping, pm.m_eff, hz.stiffness);  // Eq. 34
   // Total normal force, never attractive.
-  const double fn = std::max(0.0, hz.force + damping_coefficient(p.damping, pm.m_eff, hz.stiffness) * vn);
+  const double fn = std::max(0.0, hz.force + cn * vn);
   const Vec<D> vt = k.v_rel - k.n * vn;
   const TangentialResult<D> tr = mindlin(h, k.n, vt * dt, hz.radius, p.g_star, p.friction, hz.force);
   h.force = tr.elastic;
   h.radius = hz.radius;
   Vec<D> ft = tr.elastic;
-  if (!tr.sliding) ft -= vt * damping_coefficient(p.damping, pm.m_eff, 8.0 * p.g_star * hz.radius);
+  // Eq. 35 with K_t = 8 G* a: the same sqrt(m*) as Eq. 34, scaled by sqrt(K_t / K_n).
+  if (!tr.sliding) ft -= vt * (cn * p.kt_kn_sqrt);
   return {ft - k.n * fn, ft};
 }
 
