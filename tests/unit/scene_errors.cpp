@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -166,4 +167,13 @@ TEST_CASE("command-line errors exit with 2", "[unit][cli]") {
   CHECK(v.out.find("VTK 9.1") != std::string::npos);
   CHECK(ibdem("--help").code == 0);
   CHECK(ibdem("--help-scene").out.find("youngs_modulus") != std::string::npos);
+}
+
+TEST_CASE("docs/scene-reference.md is the schema as ibdem prints it", "[unit][scene][docs]") {
+  std::ifstream in(IBDEM_SOURCE_DIR "/docs/scene-reference.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const Result r = ibdem("--help-scene");
+  INFO("regenerate with: build/ibdem --help-scene > docs/scene-reference.md");
+  CHECK(r.out == doc.str());
 }
