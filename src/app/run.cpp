@@ -169,6 +169,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .null("gas_mass_drift")
       .integer("threads", threads)
       .integer("neighbor_builds", dem.neighbor_builds())
+      .integer("listed_pairs", static_cast<std::int64_t>(dem.listed_pairs()))
+      .integer("active_contacts", static_cast<std::int64_t>(dem.active_contacts()))
       .add("setup", setup.dump(2))
       .add("timings", timings.dump(2))
       .add("warnings", Json::array(warn_json))

@@ -31,7 +31,7 @@ DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box
   for (double r : p_.radius) rmax = std::max(rmax, r);
   nl_.configure(box_, rmax, s_.skin, p_.size());
   wall_hist_.assign(walls_.size(), std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
-  deferred_.resize(std::max(1, s_.threads));
+  scratch_.resize(std::max(1, s_.threads));
   rebuild();
   compute_forces();
 }
@@ -85,136 +85,189 @@ void DemSolver<D>::transfer_history(const std::vector<std::uint32_t>& old_offset
 }
 
 template <int D>
+void DemSolver<D>::forces_range(std::uint32_t lo, std::uint32_t hi, int tid) {
+  const double dt = s_.dt;
+  const bool has_ext = !f_ext_.empty();
+  ThreadScratch& sc = scratch_[tid];
+  auto& deferred = sc.deferred;
+  deferred.clear();
+  // Eq. 1: gravity and external (fluid) forces; only this thread writes
+  // directly into its own range.
+  for (std::uint32_t i = lo; i < hi; ++i) {
+    p_.f[i] = g_ * p_.mass[i];
+    if (has_ext) p_.f[i] += f_ext_[i];
+    p_.t[i] = spin_zero<D>();
+  }
+  double my_worst = 0;
+  std::int64_t wi = -1, wj = -1;
+  for (std::uint32_t i = lo; i < hi; ++i) {
+    const Vec<D> xi = p_.x[i], vi = p_.v[i];
+    const Spin<D> wi_ = p_.w[i];
+    const double ri = p_.radius[i], mi = p_.mass[i];
+    const int mati = p_.material[i];
+    Vec<D> fi = Vec<D>::zero();
+    Spin<D> ti = spin_zero<D>();
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_.partner[k];
+      const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - xi;
+      const double r2 = dot(d, d), rj = p_.radius[j], sum = ri + rj;
+      if (r2 >= sum * sum) {
+        if (hist_[k].radius != 0.0) hist_[k].radius = 0.0;
+        continue;
+      }
+      const double inv_r = 1.0 / std::sqrt(r2), mj = p_.mass[j];
+      const double overlap = sum - r2 * inv_r;
+      const Vec<D> nrm = d * inv_r;
+      const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
+      const Vec<D> v_rel = (vi + spin_cross(wi_, nrm * li)) - (p_.v[j] + spin_cross(p_.w[j], nrm * (-lj)));
+      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri * rj / sum, mi * mj / (mi + mj)},
+                                                       mat_(mati, p_.material[j]), hist_[k], dt);
+      const auto tn = cross(nrm, F.tangential);
+      fi += F.on_i;
+      ti += tn * li;
+      if (j >= lo && j < hi) {
+        p_.f[j] -= F.on_i;
+        p_.t[j] += tn * lj;
+      } else {
+        deferred.push_back({j, -F.on_i, tn * lj});
+      }
+      const double ratio = overlap / std::min(ri, rj);
+      if (ratio > my_worst) { my_worst = ratio; wi = i; wj = j; }
+    }
+    p_.f[i] += fi;
+    p_.t[i] += ti;
+  }
+  // Flat domain walls: m* = m (Eq. 36 with an infinite wall mass).
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const FlatWall& wall = walls_[w];
+    auto& wh = wall_hist_[w];
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
+      const double ri = p_.radius[i];
+      const double overlap = ri - gap;
+      if (overlap <= 0.0) {
+        if (wh[i].radius != 0.0) wh[i].radius = 0.0;
+        continue;
+      }
+      Vec<D> nrm = Vec<D>::zero();
+      nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
+      const double li = ri - 0.5 * overlap;
+      const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li);
+      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
+                                                       mat_(p_.material[i], wall_material_), wh[i], dt);
+      p_.f[i] += F.on_i;
+      p_.t[i] += cross(nrm, F.tangential) * li;
+      const double ratio = overlap / ri;
+      if (ratio > my_worst) { my_worst = ratio; wi = i; wj = -1 - static_cast<std::int64_t>(w); }
+    }
+  }
+  sc.worst = my_worst;
+  sc.worst_i = wi;
+  sc.worst_j = wj;
+}
+
+template <int D>
+void DemSolver<D>::apply_deferred(std::uint32_t lo, std::uint32_t hi, int nthreads) {
+  for (int t = 0; t < nthreads; ++t)
+    for (const auto& d : scratch_[t].deferred)
+      if (d.j >= lo && d.j < hi) {
+        p_.f[d.j] += d.f;
+        p_.t[d.j] += d.t;
+      }
+}
+
+template <int D>
 void DemSolver<D>::compute_forces() {
   const auto t0 = Clock::now();
   const std::size_t n = p_.size();
-  const double dt = s_.dt;
-  const bool has_ext = !f_ext_.empty();
   const int nth = std::max(1, s_.threads);
-  std::vector<double> worst(nth, 0.0);
-  std::vector<std::int64_t> worst_i(nth, -1), worst_j(nth, -1);
-
 #pragma omp parallel num_threads(nth) if (nth > 1)
   {
     const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::uint32_t lo = static_cast<std::uint32_t>(n * tid / nt);
-    const std::uint32_t hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
-    auto& deferred = deferred_[tid];
-    deferred.clear();
-    // Eq. 1: gravity and external (fluid) forces; only this thread writes
-    // directly into its own range, so no barrier is needed.
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      p_.f[i] = g_ * p_.mass[i];
-      if (has_ext) p_.f[i] += f_ext_[i];
-      p_.t[i] = spin_zero<D>();
-    }
-    double my_worst = 0;
-    std::int64_t wi = -1, wj = -1;
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      const Vec<D> xi = p_.x[i], vi = p_.v[i];
-      const Spin<D> wi_ = p_.w[i];
-      const double ri = p_.radius[i], mi = p_.mass[i];
-      const int mati = p_.material[i];
-      Vec<D> fi = Vec<D>::zero();
-      Spin<D> ti = spin_zero<D>();
-      for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
-        const std::uint32_t j = nl_.partner[k];
-        const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - xi;
-        const double r2 = dot(d, d), sum = ri + p_.radius[j];
-        if (r2 >= sum * sum) {
-          if (hist_[k].radius != 0.0) hist_[k].radius = 0.0;
-          continue;
-        }
-        const double r = std::sqrt(r2), rj = p_.radius[j], mj = p_.mass[j];
-        const double overlap = sum - r;
-        const Vec<D> nrm = d * (1.0 / r);
-        const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
-        const Vec<D> v_rel = (vi + spin_cross(wi_, nrm * li)) - (p_.v[j] + spin_cross(p_.w[j], nrm * (-lj)));
-        const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri * rj / sum, mi * mj / (mi + mj)},
-                                                         mat_(mati, p_.material[j]), hist_[k], dt);
-        const auto tn = cross(nrm, F.tangential);
-        fi += F.on_i;
-        ti += tn * li;
-        if (j >= lo && j < hi) {
-          p_.f[j] -= F.on_i;
-          p_.t[j] += tn * lj;
-        } else {
-          deferred.push_back({j, -F.on_i, tn * lj});
-        }
-        const double ratio = overlap / std::min(ri, rj);
-        if (ratio > my_worst) { my_worst = ratio; wi = i; wj = j; }
-      }
-      p_.f[i] += fi;
-      p_.t[i] += ti;
-    }
-    // Flat domain walls: m* = m (Eq. 36 with an infinite wall mass).
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const FlatWall& wall = walls_[w];
-      auto& wh = wall_hist_[w];
-      for (std::uint32_t i = lo; i < hi; ++i) {
-        const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
-        const double ri = p_.radius[i];
-        const double overlap = ri - gap;
-        if (overlap <= 0.0) {
-          if (wh[i].radius != 0.0) wh[i].radius = 0.0;
-          continue;
-        }
-        Vec<D> nrm = Vec<D>::zero();
-        nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
-        const double li = ri - 0.5 * overlap;
-        const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li);
-        const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
-                                                         mat_(p_.material[i], wall_material_), wh[i], dt);
-        p_.f[i] += F.on_i;
-        p_.t[i] += cross(nrm, F.tangential) * li;
-        const double ratio = overlap / ri;
-        if (ratio > my_worst) { my_worst = ratio; wi = i; wj = -1 - static_cast<std::int64_t>(w); }
-      }
-    }
-    worst[tid] = my_worst;
-    worst_i[tid] = wi;
-    worst_j[tid] = wj;
+    const auto lo = static_cast<std::uint32_t>(n * tid / nt), hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
+    forces_range(lo, hi, tid);
+#pragma omp barrier
+    apply_deferred(lo, hi, nt);
   }
-  for (int t = 0; t < nth; ++t)
-    for (const auto& d : deferred_[t]) {
-      p_.f[d.j] += d.f;
-      p_.t[d.j] += d.t;
-    }
-  max_overlap_ = 0;
-  for (int t = 0; t < nth; ++t)
-    if (worst[t] > max_overlap_) {
-      max_overlap_ = worst[t];
-      worst_pair_[0] = worst_i[t];
-      worst_pair_[1] = worst_j[t];
-    }
+  finish_overlap(nth);
   tm_.contacts += seconds_since(t0);
 }
 
+template <int D>
+void DemSolver<D>::finish_overlap(int nth) {
+  max_overlap_ = 0;
+  for (int t = 0; t < nth; ++t)
+    if (scratch_[t].worst > max_overlap_) {
+      max_overlap_ = scratch_[t].worst;
+      worst_pair_[0] = scratch_[t].worst_i;
+      worst_pair_[1] = scratch_[t].worst_j;
+    }
+}
+
+// One velocity-Verlet step in one parallel region: each thread owns a
+// contiguous (cell-sorted) range of particles for the kicks, the drift and
+// the forces; barriers only where a thread reads another's particles.
 template <int D>
 void DemSolver<D>::step() {
   const double dt = s_.dt, h = 0.5 * dt;
   const std::size_t n = p_.size();
   const int nth = std::max(1, s_.threads);
-  auto t0 = Clock::now();
-  // First half kick and drift (velocity Verlet).
-#pragma omp parallel for num_threads(nth) if (nth > 1) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
-    p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
-    p_.x[i] += p_.v[i] * dt;
+  bool rebuilt = false;
+  double t_rebuild = 0;
+  const auto t0 = Clock::now();
+#pragma omp parallel num_threads(nth) if (nth > 1)
+  {
+    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+    const auto lo = static_cast<std::uint32_t>(n * tid / nt), hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
+    ThreadScratch& sc = scratch_[tid];
+    // First half kick and drift; the displacement since the last build.
+    const auto& xb = nl_.build_positions();
+    double disp2 = 0;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
+      p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
+      p_.x[i] += p_.v[i] * dt;
+      const Vec<D> d = p_.x[i] - xb[i];
+      disp2 = std::max(disp2, dot(d, d));
+    }
+    sc.max_disp2 = disp2;
+    Clock::time_point t_drift, t_forces;
+    if (tid == 0) t_drift = Clock::now();
+#pragma omp barrier
+#pragma omp single
+    {
+      double m = 0;
+      for (int t = 0; t < nt; ++t) m = std::max(m, scratch_[t].max_disp2);
+      if (m > 0.25 * nl_.skin() * nl_.skin()) {
+        const auto tr = Clock::now();
+        rebuild();
+        rebuilt = true;
+        t_rebuild = seconds_since(tr);
+      }
+    }  // implicit barrier
+    forces_range(lo, hi, tid);
+#pragma omp barrier
+    apply_deferred(lo, hi, nt);
+    if (tid == 0) t_forces = Clock::now();
+    // Second half kick; a cheap sum that is non-finite if anything is.
+    double check = 0;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
+      p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
+      check += p_.v[i][0] + p_.x[i][D - 1];
+    }
+    sc.check = check;
+    if (tid == 0) {  // phase times as seen by thread 0
+      const double drift = std::chrono::duration<double>(t_drift - t0).count();
+      const double forces = std::chrono::duration<double>(t_forces - t_drift).count();
+      tm_.integration += drift + std::chrono::duration<double>(Clock::now() - t_forces).count();
+      tm_.contacts += forces;
+    }
   }
-  tm_.integration += seconds_since(t0);
-  if (nl_.needs_rebuild(p_)) rebuild();
-  compute_forces();
-  t0 = Clock::now();
+  if (rebuilt) tm_.contacts -= t_rebuild;
+  finish_overlap(nth);
   double check = 0;
-#pragma omp parallel for num_threads(nth) if (nth > 1) schedule(static) reduction(+ : check)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += p_.f[i] * (h * p_.inv_mass[i]);
-    p_.w[i] += p_.t[i] * (h * p_.inv_inertia[i]);
-    check += p_.v[i][0] + p_.x[i][D - 1];
-  }
-  tm_.integration += seconds_since(t0);
+  for (int t = 0; t < nth; ++t) check += scratch_[t].check;
   ++steps_;
   if (!std::isfinite(check) || max_overlap_ > s_.max_overlap) check_state();
 }

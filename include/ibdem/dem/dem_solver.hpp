@@ -45,6 +45,7 @@ class DemSolver {
   const DemTimings& timings() const { return tm_; }
   std::uint64_t steps() const { return steps_; }
   int neighbor_builds() const { return nl_.builds(); }
+  std::size_t listed_pairs() const { return nl_.pair_count(); }
   std::size_t active_contacts() const;
   double kinetic_energy() const;   // translational + rotational
   double elastic_energy() const;   // stored in Hertz normal springs (2/5 F d) and tangential springs
@@ -56,6 +57,12 @@ class DemSolver {
 
  private:
   void rebuild();
+  // The force loop over particles [lo, hi) owned by thread tid: writes
+  // directly into the owned range, defers contributions to other ranges.
+  void forces_range(std::uint32_t lo, std::uint32_t hi, int tid);
+  // Adds the deferred contributions of every thread that land in [lo, hi).
+  void apply_deferred(std::uint32_t lo, std::uint32_t hi, int nthreads);
+  void finish_overlap(int nthreads);
   void transfer_history(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
                         const std::vector<contact::TangentialHistory<D>>& old_hist,
                         const std::vector<std::int64_t>& old_id);
@@ -78,7 +85,12 @@ class DemSolver {
     Vec<D> f;
     Spin<D> t;
   };
-  std::vector<std::vector<Deferred>> deferred_;
+  struct alignas(64) ThreadScratch {
+    std::vector<Deferred> deferred;
+    double worst = 0, max_disp2 = 0, check = 0;
+    std::int64_t worst_i = -1, worst_j = -1;
+  };
+  std::vector<ThreadScratch> scratch_;
   DemTimings tm_;
   std::uint64_t steps_ = 0;
   double max_overlap_ = 0;

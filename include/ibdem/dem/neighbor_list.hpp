@@ -40,6 +40,8 @@ class NeighborList {
     return s;
   }
   double skin() const { return skin_; }
+  // Positions at the last build (for the displacement test fused into the drift).
+  const std::vector<Vec<D>>& build_positions() const { return x_build_; }
   int builds() const { return builds_; }
 
   // CSR: the pairs of particle i are [offset[i], offset[i+1]).

@@ -29,7 +29,7 @@ struct Force {
 };
 
 template <int D>
-inline Force<D> evaluate(const Kinematics<D>& k, const PairMass& pm, const PairProps& p,
+[[gnu::always_inline]] inline Force<D> evaluate(const Kinematics<D>& k, const PairMass& pm, const PairProps& p,
                          TangentialHistory<D>& h, double dt) {
   const HertzState hz = hertz(k.overlap, pm.r_eff, p.e_star);
   const double vn = dot(k.v_rel, k.n);  // > 0: approaching

@@ -24,7 +24,7 @@ struct TangentialResult {
 // n: unit normal from i to j; disp: tangential relative displacement of i
 // at the contact point over this step (v_t dt); a: contact radius now.
 template <int D>
-inline TangentialResult<D> mindlin(const TangentialHistory<D>& h, const Vec<D>& n, const Vec<D>& disp,
+[[gnu::always_inline]] inline TangentialResult<D> mindlin(const TangentialHistory<D>& h, const Vec<D>& n, const Vec<D>& disp,
                                    double a, double g_star, double friction, double normal_force) {
   Vec<D> ft = h.force;
   if (h.radius > 0.0) {
