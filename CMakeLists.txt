@@ -15,7 +15,7 @@ option(IBDEM_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O3)
+  add_compile_options(-O3 -fno-math-errno)
 endif()
 if(IBDEM_NATIVE)
   add_compile_options(-march=native)
