@@ -75,6 +75,13 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double dt = sim.dem_time_step();
   std::vector<std::string> warnings;
   const auto limits = stability_limits(s, dt, warnings);
+  // Outputs the scene asks for that this version does not write yet: said
+  // plainly in the report, never silently dropped.
+  if (s.output.interval > 0)
+    warnings.push_back("[output] interval: this version writes no VTK frames (series.pvd) yet");
+  if (s.output.checkpoint_interval > 0)
+    warnings.push_back("[output] checkpoint_interval: this version writes no checkpoint.h5 yet");
+  if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
   if (!sim.setup().settled)
     warnings.push_back("settling stopped after [dem] settle_max_time = " + std::to_string(s.dem.settle_max_time) +
                        " s before the particles came to rest (rms speed above settle_speed)");

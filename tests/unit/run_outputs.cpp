@@ -1,0 +1,172 @@
+// What `ibdem run` writes (interface.md "What a run writes"): report.json
+// with every documented field, the probes' CSV files, the resolved scene;
+// and SIGTERM: exit 130 with status "interrupted".
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kScene = R"([scene]
+name = "outputs"
+dimensions = 2
+end_time = 2e-3
+seed = 3
+
+[domain]
+lower = [0.0, 0.0]
+upper = [0.004, 0.004]
+periodic = ["x"]
+gravity = [0.0, -9.81]
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[materials.bronze]
+density = 8900.0
+youngs_modulus = 110e9
+poisson_ratio = 0.3
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[contacts]]
+pair = ["glass", "bronze"]
+friction = 0.3
+damping = 0.05
+
+[[contacts]]
+pair = ["bronze", "bronze"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 100
+diameter = { mean = 200e-6, std = 10e-6 }
+insert = { lower = [0.0, 0.0], upper = [0.004, 0.002] }
+
+[[particles]]
+material = "bronze"
+count = 50
+diameter = 200e-6
+insert = { lower = [0.0, 0.002], upper = [0.004, 0.004] }
+velocity = [0.05, 0.0]
+
+[output]
+interval = 0.0
+checkpoint_interval = 0.0
+
+[[probes]]
+name = "heights"
+type = "relative_height"
+materials = ["bronze", "glass"]
+interval = 1e-4
+
+[[probes]]
+name = "speeds"
+type = "velocity_histogram"
+component = "x"
+bin_width = 0.01
+from = 0.0
+interval = 1e-4
+
+[[probes]]
+name = "one"
+type = "trace"
+ids = [0, 120]
+interval = 0.0
+)";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("report.json, probes and the resolved scene", "[unit][run]") {
+  fs::create_directories("run_outputs");
+  std::ofstream("run_outputs/scene.toml") << kScene;
+  const std::string cmd = std::string(IBDEM_BINARY) + " run run_outputs/scene.toml --out run_outputs/out --quiet > run_outputs/log.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string r = slurp("run_outputs/out/report.json");
+  for (const char* key : {"scene", "status", "sim_time", "wall_seconds", "dem_steps", "gas_steps", "dem_time_step",
+                          "gas_time_step", "particles", "cells", "particle_steps_per_second", "gas_mass_drift",
+                          "timings", "warnings", "stability", "probes"})
+    CHECK(r.find("\"" + std::string(key) + "\":") != std::string::npos);
+  CHECK(r.find("\"status\": \"completed\"") != std::string::npos);
+  CHECK(r.find("\"particles\": 150") != std::string::npos);
+  CHECK(r.find("\"gas_mass_drift\": null") != std::string::npos);
+  // No gas, no bodies: no gas, coupling or ibm timings.
+  CHECK(r.find("\"gas\":") == std::string::npos);
+  CHECK(r.find("\"coupling\":") == std::string::npos);
+  CHECK(r.find("\"ibm\":") == std::string::npos);
+  CHECK(r.find("\"dh_final\":") != std::string::npos);
+  CHECK(r.find("\"x_final_id120\":") != std::string::npos);
+
+  // relative_height: the bronze starts on top, so dh > 0 throughout.
+  std::ifstream h("run_outputs/out/probes/heights.csv");
+  std::string line;
+  std::getline(h, line);
+  CHECK(line == "t,dh");
+  int rows = 0;
+  while (std::getline(h, line)) {
+    ++rows;
+    CHECK(std::stod(line.substr(line.find(',') + 1)) > 0);
+  }
+  CHECK(rows == 21);  // t = 0, 1e-4, ..., 2e-3
+
+  // velocity_histogram: fractions sum to one.
+  std::ifstream v("run_outputs/out/probes/speeds.csv");
+  std::getline(v, line);
+  CHECK(line == "bin_lower,bin_upper,fraction");
+  double sum = 0;
+  while (std::getline(v, line)) sum += std::stod(line.substr(line.rfind(',') + 1));
+  CHECK(sum == Approx(1.0).epsilon(1e-9));
+
+  std::ifstream t("run_outputs/out/probes/one.csv");
+  std::getline(t, line);
+  CHECK(line == "t,id,x,y,vx,vy,wx,wy,wz");
+  const std::string resolved = slurp("run_outputs/out/scene.resolved.toml");
+  CHECK(resolved.find("rayleigh_fraction = 0.2") != std::string::npos);  // a default, filled in
+}
+
+TEST_CASE("SIGTERM stops a run with exit code 130 and status interrupted", "[unit][run]") {
+  fs::create_directories("run_outputs");
+  const std::size_t at = kScene.find("end_time = 2e-3");
+  const std::string scene = kScene.substr(0, at) + "end_time = 100.0" + kScene.substr(at + 15);
+  std::ofstream("run_outputs/long.toml") << scene;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("run_outputs/long_log.txt", "w", stdout);
+    execl(IBDEM_BINARY, IBDEM_BINARY, "run", "run_outputs/long.toml", "--out", "run_outputs/long", "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(99);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const std::string r = slurp("run_outputs/long/report.json");
+  CHECK(r.find("\"status\": \"interrupted\"") != std::string::npos);
+}
