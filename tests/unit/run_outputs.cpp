@@ -111,7 +111,11 @@ TEST_CASE("report.json, probes and the resolved scene", "[unit][run]") {
   for (const char* key : {"scene", "status", "sim_time", "wall_seconds", "dem_steps", "gas_steps", "dem_time_step",
                           "gas_time_step", "particles", "cells", "particle_steps_per_second", "gas_mass_drift",
                           "timings", "warnings", "stability", "probes"})
-    CHECK(r.find("\"" + std::string(key) + "\":") != std::string::npos);
+  {
+    std::ostringstream quoted;
+    quoted << '"' << key << "\":";
+    CHECK(r.find(quoted.str()) != std::string::npos);
+  }
   CHECK(r.find("\"status\": \"completed\"") != std::string::npos);
   CHECK(r.find("\"particles\": 150") != std::string::npos);
   CHECK(r.find("\"gas_mass_drift\": null") != std::string::npos);
