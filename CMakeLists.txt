@@ -39,7 +39,7 @@ configure_file(include/ibdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ibdem/
 
 # The simulation core: scene schema, DEM, probes, report. No VTK, no HDF5.
 file(GLOB_RECURSE IBDEM_CORE_SOURCES CONFIGURE_DEPENDS
-     src/util/*.cpp src/scene/*.cpp src/dem/*.cpp src/probes/*.cpp src/app/*.cpp)
+     src/util/*.cpp src/scene/*.cpp src/dem/*.cpp src/probes/*.cpp)
 add_library(ibdem_core STATIC ${IBDEM_CORE_SOURCES})
 target_include_directories(ibdem_core PUBLIC include ${CMAKE_BINARY_DIR}/generated
                            PRIVATE ${OSMESA_INCLUDE_DIRS})
@@ -54,9 +54,14 @@ target_include_directories(ibdem_io PUBLIC include ${CMAKE_BINARY_DIR}/generated
 target_link_libraries(ibdem_io PUBLIC ibdem_core VTK::CommonCore VTK::CommonDataModel VTK::IOXML
                       PRIVATE ${HDF5_C_LIBRARIES} CGAL::CGAL)
 
+# The commands: simulation set-up, the run loop, check, progress.
+file(GLOB_RECURSE IBDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_library(ibdem_app STATIC ${IBDEM_APP_SOURCES})
+target_link_libraries(ibdem_app PUBLIC ibdem_io ibdem_core)
+
 add_executable(ibdem src/main.cpp)
-target_link_libraries(ibdem PRIVATE ibdem_io ibdem_core)
-vtk_module_autoinit(TARGETS ibdem ibdem_io MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_link_libraries(ibdem PRIVATE ibdem_app)
+vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 if(IBDEM_TESTS)
   enable_testing()

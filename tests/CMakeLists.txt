@@ -6,9 +6,9 @@ add_library(ibdem_test_main STATIC test_main.cpp)
 target_link_libraries(ibdem_test_main PUBLIC Catch2::Catch2)
 
 function(ibdem_test name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ibdem_core ibdem_test_main)
+  target_link_libraries(${name} PRIVATE ibdem_core ibdem_test_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
       IBDEM_BINARY="$<TARGET_FILE:ibdem>"
@@ -35,3 +35,5 @@ ibdem_test(verification_energy SOURCES verification/energy_conservation.cpp TIME
 ibdem_test(verification_threads SOURCES verification/thread_consistency.cpp)
 ibdem_test(unit_run_outputs SOURCES unit/run_outputs.cpp)
 add_dependencies(unit_run_outputs ibdem)
+ibdem_test(unit_vtk_output SOURCES unit/vtk_output.cpp LIBS ibdem_io)
+vtk_module_autoinit(TARGETS unit_vtk_output MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

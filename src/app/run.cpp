@@ -15,6 +15,7 @@
 #include "ibdem/app/simulation.hpp"
 #include "ibdem/app/stability.hpp"
 #include "ibdem/io/json.hpp"
+#include "ibdem/io/vtk_output.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -77,8 +78,6 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const auto limits = stability_limits(s, dt, warnings);
   // Outputs the scene asks for that this version does not write yet: said
   // plainly in the report, never silently dropped.
-  if (s.output.interval > 0)
-    warnings.push_back("[output] interval: this version writes no VTK frames (series.pvd) yet");
   if (s.output.checkpoint_interval > 0)
     warnings.push_back("[output] checkpoint_interval: this version writes no checkpoint.h5 yet");
   if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
@@ -107,6 +106,20 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     probe_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   };
   sample(0.0, true);
+  // VTK frames for ParaView, every [output] interval (0 = none).
+  std::optional<FrameSeries> frames;
+  double next_frame = 0, output_seconds = 0;
+  auto write_frame = [&](double t) {
+    const auto t0 = Clock::now();
+    frames->write_particles(t, dem.particles());
+    next_frame += s.output.interval;
+    while (next_frame <= t) next_frame += s.output.interval;
+    output_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  if (s.output.interval > 0) {
+    frames.emplace(res.out_dir);
+    write_frame(0.0);
+  }
 
   const auto loop0 = Clock::now();
   std::uint64_t step = 0;
@@ -122,6 +135,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       ++step;
       const double t = step * dt;
       sample(t, false);
+      if (frames && t >= next_frame - 1e-6 * dt) write_frame(t);
       progress.update(t, step, dem.particles().size());
     }
   } catch (const RunError& e) {
@@ -148,6 +162,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   Json::Object timings;
   timings.num("setup", setup_wall).num("contacts", tm.contacts).num("neighbor", tm.neighbor)
       .num("integration", tm.integration).num("probes", probe_seconds);
+  if (frames) timings.num("output", output_seconds);
   Json::Object probes_json;
   for (const auto& p : probes) {
     Json::Object po;
@@ -175,6 +190,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .num("particle_steps_per_second", loop_wall > 0 ? dem.particles().size() * static_cast<double>(step) / loop_wall : 0)
       .null("gas_mass_drift")
       .integer("threads", threads)
+      .integer("frames", frames ? static_cast<std::int64_t>(frames->frames()) : 0)
       .integer("neighbor_builds", dem.neighbor_builds())
       .integer("listed_pairs", static_cast<std::int64_t>(dem.listed_pairs()))
       .integer("active_contacts", static_cast<std::int64_t>(dem.active_contacts()))

@@ -1,0 +1,108 @@
+#include "ibdem/io/vtk_output.hpp"
+
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+namespace fs = std::filesystem;
+
+FrameSeries::FrameSeries(std::string run_dir) : dir_(std::move(run_dir)) {
+  fs::create_directories(fs::path(dir_) / "frames");
+}
+
+template <int D>
+void FrameSeries::write_particles(double t, const Particles<D>& p) {
+  const vtkIdType n = static_cast<vtkIdType>(p.size());
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(n);
+  auto vec3 = [&](const char* name) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(3);
+    a->SetNumberOfTuples(n);
+    return a;
+  };
+  auto vel = vec3("velocity"), omega = vec3("angular_velocity");
+  vtkNew<vtkDoubleArray> diam;
+  diam->SetName("diameter");
+  diam->SetNumberOfTuples(n);
+  vtkNew<vtkIntArray> mat, band;
+  mat->SetName("material");
+  mat->SetNumberOfTuples(n);
+  band->SetName("band");
+  band->SetNumberOfTuples(n);
+  vtkNew<vtkTypeInt64Array> id;
+  id->SetName("id");
+  id->SetNumberOfTuples(n);
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->Allocate(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double x[3] = {0, 0, 0}, v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    for (int k = 0; k < D; ++k) {
+      x[k] = p.x[i][k];
+      v[k] = p.v[i][k];
+    }
+    if constexpr (D == 3) {
+      for (int k = 0; k < 3; ++k) w[k] = p.w[i][k];
+    } else {
+      w[2] = p.w[i];
+    }
+    pts->SetPoint(i, x);
+    vel->SetTuple(i, v);
+    omega->SetTuple(i, w);
+    diam->SetValue(i, 2 * p.radius[i]);
+    mat->SetValue(i, p.material[i]);
+    band->SetValue(i, p.band[i]);
+    id->SetValue(i, p.id[i]);
+    grid->InsertNextCell(VTK_VERTEX, 1, &i);
+  }
+  grid->SetPoints(pts);
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(diam), static_cast<vtkDataArray*>(vel),
+                          static_cast<vtkDataArray*>(omega), static_cast<vtkDataArray*>(mat),
+                          static_cast<vtkDataArray*>(band), static_cast<vtkDataArray*>(id)})
+    grid->GetPointData()->AddArray(a);
+  char name[64];
+  std::snprintf(name, sizeof name, "frames/particles_%06zu.vtu", entries_.size());
+  vtkNew<vtkXMLUnstructuredGridWriter> wr;
+  wr->SetFileName((fs::path(dir_) / name).c_str());
+  wr->SetInputData(grid);
+  wr->SetDataModeToAppended();
+  wr->SetCompressorTypeToZLib();
+  if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
+  entries_.emplace_back(t, name);
+  write_pvd();
+}
+
+void FrameSeries::write_pvd() const {
+  const fs::path path = fs::path(dir_) / "series.pvd", tmp = fs::path(dir_) / "series.pvd.tmp";
+  {
+    std::ofstream o(tmp);
+    o.precision(12);
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "  <Collection>\n";
+    for (const auto& [t, f] : entries_)
+      o << "    <DataSet timestep=\"" << t << "\" group=\"particles\" part=\"0\" file=\"" << f << "\"/>\n";
+    o << "  </Collection>\n</VTKFile>\n";
+    if (!o) throw RunError(tmp.string() + ": cannot write the series");
+  }
+  fs::rename(tmp, path);
+}
+
+template void FrameSeries::write_particles<2>(double, const Particles<2>&);
+template void FrameSeries::write_particles<3>(double, const Particles<3>&);
+
+}  // namespace ibdem
