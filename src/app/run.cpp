@@ -194,6 +194,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .integer("neighbor_builds", dem.neighbor_builds())
       .integer("listed_pairs", static_cast<std::int64_t>(dem.listed_pairs()))
       .integer("active_contacts", static_cast<std::int64_t>(dem.active_contacts()))
+      .num("kinetic_energy_final", dem.kinetic_energy())
       .add("setup", setup.dump(2))
       .add("timings", timings.dump(2))
       .add("warnings", Json::array(warn_json))
