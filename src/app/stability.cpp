@@ -25,9 +25,8 @@ std::vector<double> species_min_radius(const Scene& s) {
   return r;
 }
 
-StepLimit rayleigh_limit(const Scene& s) {
+StepLimit rayleigh_limit(const Scene& s, const std::vector<double>& rmin) {
   StepLimit l{"dem_rayleigh", 1e300, 0, true, ""};
-  const auto rmin = species_min_radius(s);
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const MaterialSpec& m = s.materials[s.species[k].material];
     const double t = rayleigh_time_step(rmin[k], m.density, m.youngs_modulus, m.poisson_ratio);
@@ -43,7 +42,7 @@ StepLimit rayleigh_limit(const Scene& s) {
 
 double resolve_dem_time_step(const Scene& s) {
   if (s.species.empty()) throw InputError(s.file + ": the scene has no [[particles]]");
-  const StepLimit r = rayleigh_limit(s);
+  const StepLimit r = rayleigh_limit(s, species_min_radius(s));
   if (s.dem.auto_time_step) return s.dem.rayleigh_fraction * r.limit;
   if (s.dem.time_step > r.limit) {
     std::ostringstream m;
@@ -57,7 +56,8 @@ double resolve_dem_time_step(const Scene& s) {
 
 std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<std::string>& warnings) {
   std::vector<StepLimit> out;
-  StepLimit r = rayleigh_limit(s);
+  const auto rmin = species_min_radius(s);  // reads particle files once
+  StepLimit r = rayleigh_limit(s, rmin);
   r.used = dt;
   out.push_back(r);
 
@@ -71,7 +71,6 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     v = std::max(v, std::sqrt(sp.velocity[0] * sp.velocity[0] + sp.velocity[1] * sp.velocity[1] +
                               sp.velocity[2] * sp.velocity[2]));
   v = std::max(v, 0.1);
-  const auto rmin = species_min_radius(s);
   auto pair_limit = [&](std::size_t a, int mat_b, double rb, const std::string& what) {
     const MaterialSpec& ma = s.materials[s.species[a].material];
     const MaterialSpec& mb = s.materials[mat_b];

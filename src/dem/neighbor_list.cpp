@@ -150,17 +150,6 @@ void NeighborList<D>::build(Particles<D>& p) {
   ++builds_;
 }
 
-template <int D>
-bool NeighborList<D>::needs_rebuild(const Particles<D>& p) const {
-  if (x_build_.size() != p.size()) return true;
-  const double lim2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec<D> d = p.x[i] - x_build_[i];
-    if (dot(d, d) > lim2) return true;
-  }
-  return false;
-}
-
 template class NeighborList<2>;
 template class NeighborList<3>;
 

@@ -20,7 +20,7 @@ struct StepLimit {
 std::vector<double> species_min_radius(const Scene& s);
 
 // Rayleigh time step of the stiffest smallest particle (Li et al. 2005).
-StepLimit rayleigh_limit(const Scene& s);
+StepLimit rayleigh_limit(const Scene& s, const std::vector<double>& min_radius);
 
 // The DEM time step the scene uses: auto = rayleigh_fraction x Rayleigh;
 // a given step above the Rayleigh step is an InputError naming the limit.

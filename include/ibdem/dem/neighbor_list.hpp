@@ -25,10 +25,9 @@ class NeighborList {
   void configure(const Box& box, double max_radius, double skin, std::size_t expected_particles = 0);
 
   // Wraps periodic positions into the box, then lists every pair closer
-  // than R_i + R_j + skin. Records positions for needs_rebuild().
+  // than R_i + R_j + skin. Records the positions: a rebuild is due once a
+  // particle has moved more than skin / 2 from them (tested in the drift).
   void build(Particles<D>& p);
-  // True once some particle has moved more than skin / 2 since the build.
-  bool needs_rebuild(const Particles<D>& p) const;
 
   // The order that sorts particles by cell (for locality); call before build.
   std::vector<std::uint32_t> cell_order(Particles<D>& p);
