@@ -1,0 +1,80 @@
+#pragma once
+// Two-way coupling of particles and gas (Eqs. 3, 5, 8-11, 14, 20).
+//
+// Every particle is spread over the 2^D nearest cell centres (for volume,
+// Eqs. 14 and 20) and, per velocity component, over the 2^D nearest faces
+// of that component (for drag), with linear hat weights. The weights are
+// continuous in the particle's position, so the void fraction does not
+// jump when a particle crosses a face. Weights that would fall outside a
+// wall are folded back onto the nearest cell or solved face, so no volume
+// and no force is lost. The same weights interpolate the gas to the
+// particle and spread the particle's drag back to the gas, so the drag on
+// the gas is exactly minus the drag on the particles (Eq. 11).
+//
+// A gas step, as the paper's procedure orders it:
+//   after the DEM sub-steps,  void_fraction()  -> eps_e^{n+1}  (step 3)
+//                              deposit_drag()   -> B, S of the gas solver
+//   after the gas step,       particle_forces() -> Eq. 3 for each particle,
+//                              held over the next DEM sub-steps.
+#include <array>
+#include <vector>
+
+#include "ibdem/dem/particles.hpp"
+#include "ibdem/gas/gas_solver.hpp"
+
+namespace ibdem {
+
+template <int D>
+class GasParticleCoupling {
+ public:
+  static constexpr int kCorners = 1 << D;
+  explicit GasParticleCoupling(const GasGrid<D>& grid, double eps_floor = 0.05);
+
+  // Eq. 14: eps_e = 1 - V_p / V_cell per interior cell (storage index
+  // space). Also records the weights of every particle for the calls below.
+  const std::vector<double>& void_fraction(const Particles<D>& p);
+
+  // Drag coefficients beta_i (Eq. 5 x eps, Di Felice) from the gas state
+  // and the particles' velocities now, spread onto the faces as B and S.
+  void deposit_drag(const Particles<D>& p, GasSolver<D>& gas);
+
+  // Eq. 3 for each particle with the gas's new state:
+  // -V_p grad p + V_p div tau + beta (u(x_p) - v_p), v_p as deposited.
+  void particle_forces(const Particles<D>& p, const GasSolver<D>& gas, std::vector<Vec<D>>& force);
+
+  // The drag part of the last particle_forces(), per particle, and the
+  // force per volume it puts on the gas at each face (F*_fp of Eq. 11).
+  const std::vector<Vec<D>>& particle_drag() const { return drag_; }
+  std::array<std::vector<double>, D> gas_drag_field(const GasSolver<D>& gas) const;
+
+  // Cells where eps_e fell below the floor (heavily overlapping particles or
+  // cells smaller than particles): counted, and held at the floor.
+  std::size_t floored_cells() const { return floored_; }
+  double min_raw_void_fraction() const { return min_raw_; }
+
+ private:
+  struct Stencil {
+    std::array<std::size_t, kCorners> idx;
+    std::array<double, kCorners> w;
+  };
+  Stencil cell_stencil(const Vec<D>& x) const;
+  Stencil face_stencil(const Vec<D>& x, int a) const;
+  template <class F>
+  static double gather(const Stencil& s, const F& f) {
+    double v = 0;
+    for (int c = 0; c < kCorners; ++c) v += s.w[c] * f[s.idx[c]];
+    return v;
+  }
+
+  GasGrid<D> g_;
+  double eps_floor_;
+  std::vector<double> eps_;
+  std::vector<Stencil> cell_w_;
+  std::vector<std::array<Stencil, D>> face_w_;
+  std::vector<double> beta_;
+  std::vector<Vec<D>> v_dep_, drag_;
+  std::size_t floored_ = 0;
+  double min_raw_ = 1;
+};
+
+}  // namespace ibdem

@@ -1,0 +1,32 @@
+#pragma once
+// Boundary conditions of the gas on the faces of the domain
+// (interface.md [gas.boundaries], [gas.drive]).
+#include <array>
+#include <string>
+
+namespace ibdem {
+
+enum class GasFace {
+  Periodic,    // the axis wraps
+  Wall,        // no slip: both velocity components zero (or the wall's velocity)
+  Slip,        // no penetration, zero shear
+  MassInflow,  // a fixed mass flux rho_0 * U, no tangential velocity
+  Outflow,     // zero gradient of velocity and pressure
+  Pressure,    // fixed pressure, zero gradient of velocity
+};
+
+struct GasBoundary {
+  GasFace type = GasFace::Wall;
+  double velocity = 0;                // MassInflow: superficial velocity into the domain, m/s
+  double pressure = 0;                // Pressure: Pa
+  std::array<double, 3> wall_velocity{};  // Wall: tangential velocity of the wall, m/s
+
+  // Faces whose normal mass flux is given (not solved for).
+  bool fixed_flux() const { return type == GasFace::Wall || type == GasFace::Slip || type == GasFace::MassInflow; }
+  // Faces through which gas may leave or enter freely.
+  bool open() const { return type == GasFace::MassInflow || type == GasFace::Outflow || type == GasFace::Pressure; }
+};
+
+GasFace gas_face_type(const std::string& name);  // the scene's names: "wall", "outflow", ...
+
+}  // namespace ibdem

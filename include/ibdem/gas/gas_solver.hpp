@@ -1,0 +1,159 @@
+#pragma once
+// The slightly compressible gas of the paper (Eqs. 4, 12, 18-22), advanced
+// with the adapted SIMPLE algorithm of the numerical procedure, steps 4-8,
+// and the pressure-correction equation of the Appendix (Eqs. A1-A20).
+//
+// Primary variables: the face mass fluxes G = eps_e rho u (the momentum of
+// Eq. 21) and the cell masses eps_e rho per unit volume. The momentum
+// terms H (Eq. 22) are explicit (Eq. 21); the pressure, the ideal-gas
+// density (Eq. 12) and the particle drag are implicit:
+//
+//   G^{n+1} = (1 - alpha) D [G^n + dt (H^n + S) - dt eps_e grad p^{n+1}] + alpha eps_e rho U_obj   (Eq. A3)
+//   D = 1 / (1 + dt B / (eps_e rho))
+//
+// where B and S come from the coupling: the drag on the gas is
+// -F*_fp = B (u_p - u^{n+1}) summed over particles (Eq. 11), so
+// S = sum beta v / V, B = sum beta / V at each face. Semi-implicit drag
+// keeps a packed bed stable at gas steps far above its drag relaxation
+// time eps rho / beta (about 2 us for the paper's bed).
+//
+// Every cell conserves its mass exactly: after the SIMPLE loop the cell
+// masses are advanced with the converged fluxes (Eq. A1), and the
+// pressure is the ideal-gas pressure of that mass (Eq. 12). The SIMPLE
+// residual then measures only how far p and the fluxes are from agreeing.
+//
+// The immersed-boundary slots: face_alpha() and face_object_velocity()
+// (Eqs. 15-17, 23-24) enter the assembly as in Eqs. A6-A19; empty arrays
+// mean no body.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ibdem/gas/boundary.hpp"
+#include "ibdem/gas/grid.hpp"
+
+namespace ibdem {
+
+struct GasSettings {
+  double dt = 1e-6;               // s
+  double temperature = 293, molar_mass = 0.0288;
+  double viscosity = 1.8e-5, bulk_viscosity = 0;
+  double pressure = 101325;       // initial pressure at the top of the vertical axis, Pa
+  double tolerance = 1e-6;        // relative mass residual per cell for the SIMPLE loop
+  int max_iterations = 50;
+  std::array<double, 3> gravity{};
+  int vertical_axis = 1;
+  // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U.
+  int drive_axis = -1;
+  double drive_velocity = 0;
+  int threads = 1;
+};
+
+struct GasStepStats {
+  int iterations = 0;         // pressure corrections in this step
+  double residual = 0;        // final relative continuity residual (max over cells)
+  long linear_iterations = 0; // BiCGSTAB iterations, summed over the corrections
+  double max_cfl = 0;         // dt sum_a |u_a| / h_a, largest cell
+};
+
+struct GasTimings {
+  double momentum = 0, assembly = 0, linear = 0, update = 0;
+};
+
+template <int D>
+class GasSolver {
+ public:
+  static constexpr double kGasConstant = 8.314472;  // J/(mol K), Eq. 12
+
+  GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc);
+  ~GasSolver();
+  GasSolver(GasSolver&&) noexcept;
+  GasSolver& operator=(GasSolver&&) noexcept;
+
+  // Gas at rest in hydrostatic balance, the effective void fraction given
+  // per interior cell (storage index space, ghosts ignored).
+  void initialize(const std::vector<double>& eps_e);
+
+  // Implicit drag coefficients per face of each component (coupling input):
+  // B = sum_i w beta_i / V and S = sum_i w beta_i v_i / V. Zero = no drag.
+  std::array<std::vector<double>, D>& drag_coefficient() { return B_; }
+  std::array<std::vector<double>, D>& drag_source() { return S_; }
+  const std::array<std::vector<double>, D>& drag_coefficient() const { return B_; }
+  const std::array<std::vector<double>, D>& drag_source() const { return S_; }
+  // Immersed-boundary input (empty: no body).
+  std::array<std::vector<double>, D>& face_alpha() { return alpha_; }
+  std::array<std::vector<double>, D>& face_object_velocity() { return uobj_; }
+
+  // Steps 4-8 of the procedure: advances the gas by dt to the void
+  // fractions eps_e (interior cells). Throws RunError on non-finite values
+  // or a convective CFL number above 1.
+  const GasStepStats& step(const std::vector<double>& eps_e);
+
+  const GasGrid<D>& grid() const { return g_; }
+  const GasSettings& settings() const { return s_; }
+  const std::array<GasBoundary, 2 * D>& boundaries() const { return bc_; }
+  double dt() const { return s_.dt; }
+  double rho_per_pressure() const { return k_; }  // M / (R T), Eq. 12
+  double initial_density() const { return rho0_; }
+
+  // Fields (storage index space; ghosts filled after each step).
+  const std::vector<double>& pressure() const { return p_; }
+  const std::vector<double>& density() const { return rho_; }
+  const std::vector<double>& void_fraction() const { return eps_; }  // effective, eps_e
+  const std::vector<double>& velocity(int a) const { return u_[a]; }
+  const std::vector<double>& mass_flux(int a) const { return G_[a]; }
+  // Momentum terms of the last step at the faces: grad p and div tau
+  // (Eq. 4), for the particle force of Eq. 3.
+  const std::vector<double>& pressure_gradient(int a) const { return gradp_[a]; }
+  const std::vector<double>& stress_divergence(int a) const { return divtau_[a]; }
+
+  // Faces of component a whose momentum is solved (storage indices).
+  const std::vector<std::size_t>& solved_faces(int a) const { return solved_[a]; }
+  const std::vector<std::size_t>& interior_cells() const { return cells_; }
+
+  double total_mass() const;               // sum eps_e rho V_cell, kg
+  double drive_gradient() const { return drive_dpdx_; }  // Pa/m along the drive axis
+  std::uint64_t steps() const { return steps_; }
+  const GasStepStats& last() const { return stats_; }
+  const GasTimings& timings() const { return tm_; }
+
+ private:
+  // Eq. 22 without the particle force (the coupling gives B and S):
+  // convection (TVD, van Leer), eps_e div tau, eps_e rho g, at solved faces.
+  void momentum_terms();
+  // G* from the current pressure (Eq. A6).
+  void predict_fluxes();
+  // Relative residual of Eq. A1 per cell; returns the largest.
+  double continuity_residual();
+  // Builds Eq. A10 for p' and solves it; returns the BiCGSTAB iterations.
+  long correct_pressure();
+  // The new state from the converged fluxes (and, if advance_mass, Eq. A1).
+  void finish_step(bool advance_mass);
+  void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const;
+  void fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const;
+  void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
+  void update_drive();
+  void check_finite() const;
+
+  GasGrid<D> g_;
+  GasSettings s_;
+  std::array<GasBoundary, 2 * D> bc_;
+  double k_ = 0, rho0_ = 0;
+
+  std::vector<double> p_, rho_, eps_, eps_old_, mass_, mass_old_, resid_, pstar_;
+  std::array<std::vector<double>, D> u_, G_, Gn_, H_, B_, S_, alpha_, uobj_, gradp_, divtau_, dfac_;
+  std::array<std::vector<std::size_t>, D> solved_;
+  std::vector<std::size_t> cells_;
+  std::vector<int> ordinal_;  // storage index -> unknown number (periodic images too), -1 outside
+  double drive_dpdx_ = 0;
+  std::uint64_t steps_ = 0;
+  GasStepStats stats_;
+  GasTimings tm_;
+
+  struct Linear;  // the Eigen system, kept between steps for its pattern and warm start
+  std::unique_ptr<Linear> lin_;
+};
+
+}  // namespace ibdem

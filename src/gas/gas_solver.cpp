@@ -1,0 +1,406 @@
+// The gas step (procedure steps 4-8), set-up and boundary ghosts. The
+// momentum terms are in momentum_terms.cpp, the pressure correction in
+// pressure_correction.cpp.
+#include "ibdem/gas/gas_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "gas_internal.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+GasFace gas_face_type(const std::string& name) {
+  if (name == "mass_inflow") return GasFace::MassInflow;
+  if (name == "outflow") return GasFace::Outflow;
+  if (name == "pressure") return GasFace::Pressure;
+  if (name == "slip") return GasFace::Slip;
+  return GasFace::Wall;
+}
+
+template <int D>
+GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc)
+    : g_(std::move(grid)), s_(settings), bc_(bc) {
+  k_ = s_.molar_mass / (kGasConstant * s_.temperature);  // Eq. 12
+  rho0_ = k_ * s_.pressure;
+  for (int a = 0; a < D; ++a) {
+    if (g_.periodic[a]) bc_[2 * a].type = bc_[2 * a + 1].type = GasFace::Periodic;
+    if (!g_.periodic[a] && g_.n[a] < 2)
+      throw InputError("[gas] cells: a non-periodic axis needs at least 2 cells");
+  }
+  const std::size_t T = g_.total;
+  for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_}) f->assign(T, 0.0);
+  for (int a = 0; a < D; ++a)
+    for (auto* f : {&u_[a], &G_[a], &Gn_[a], &H_[a], &B_[a], &S_[a], &gradp_[a], &divtau_[a], &dfac_[a]})
+      f->assign(T, 0.0);
+  cells_ = g_.interior();
+  ordinal_.assign(T, -1);
+  std::vector<int> ord_of(T, -1);
+  for (std::size_t r = 0; r < cells_.size(); ++r) ord_of[cells_[r]] = static_cast<int>(r);
+  for (std::size_t k = 0; k < T; ++k) {
+    auto c = g_.coords(k);
+    bool inside = true;
+    for (int a = 0; a < D; ++a) {
+      if (g_.periodic[a]) c[a] = ((c[a] % g_.n[a]) + g_.n[a]) % g_.n[a];
+      inside = inside && c[a] >= 0 && c[a] < g_.n[a];
+    }
+    if (inside) ordinal_[k] = ord_of[g_.index(c)];
+  }
+  // Faces whose momentum is solved: interior faces, the periodic faces
+  // 0..n-1, and pressure-boundary faces.
+  for (int a = 0; a < D; ++a) {
+    for (std::size_t c : cells_) {
+      const int i = g_.coords(c)[a];
+      if (g_.periodic[a] || i > 0 || bc_[2 * a].type == GasFace::Pressure) solved_[a].push_back(c);
+      if (!g_.periodic[a] && i == g_.n[a] - 1 && bc_[2 * a + 1].type == GasFace::Pressure)
+        solved_[a].push_back(c + g_.stride[a]);
+    }
+    std::sort(solved_[a].begin(), solved_[a].end());
+  }
+  lin_ = std::make_unique<Linear>(*this);
+}
+
+template <int D>
+GasSolver<D>::~GasSolver() = default;
+template <int D>
+GasSolver<D>::GasSolver(GasSolver&&) noexcept = default;
+template <int D>
+GasSolver<D>& GasSolver<D>::operator=(GasSolver&&) noexcept = default;
+
+template <int D>
+void GasSolver<D>::initialize(const std::vector<double>& eps_e) {
+  // Hydrostatic start (discrete, so that the gas at rest stays at rest):
+  // p_i - p_{i-1} = g h (rho_i + rho_{i-1}) / 2 along each walled axis,
+  // with p = `pressure` in the top cell.
+  for (std::size_t c : cells_) {
+    const auto i = g_.coords(c);
+    double p = s_.pressure;
+    for (int a = 0; a < D; ++a) {
+      const double gk = s_.gravity[a] * g_.h[a] * k_ / 2;
+      if (g_.periodic[a] || gk == 0) continue;
+      const double r = (1 + gk) / (1 - gk);  // p_i / p_{i-1}
+      const int from_top = gk < 0 ? i[a] - (g_.n[a] - 1) : i[a];
+      p *= std::pow(r, from_top);
+    }
+    p_[c] = p;
+    eps_[c] = eps_e[c];
+  }
+  fill_cell_ghosts(eps_, false);
+  eps_old_ = eps_;
+  fill_cell_ghosts(p_, true);
+  for (std::size_t k = 0; k < p_.size(); ++k) rho_[k] = k_ * p_[k];
+  for (std::size_t c : cells_) mass_[c] = eps_[c] * rho_[c];
+  mass_old_ = mass_;
+  for (int a = 0; a < D; ++a) std::fill(G_[a].begin(), G_[a].end(), 0.0);
+  apply_flux_boundaries(G_);
+  pstar_ = p_;
+  finish_step(false);
+  steps_ = 0;
+}
+
+template <int D>
+double GasSolver<D>::total_mass() const {
+  double m = 0;
+  for (std::size_t c : cells_) m += mass_[c];
+  return m * g_.cell_volume();
+}
+
+// ---- boundary ghosts -------------------------------------------------------
+
+template <int D>
+void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const {
+  constexpr int G = GasGrid<D>::kGhost;
+  for (int b = 0; b < D; ++b) {
+    const int n = g_.n[b];
+    for (int side = 0; side < 2; ++side) {
+      const GasBoundary& bc = bc_[2 * b + side];
+      for (int k = 1; k <= G; ++k) {
+        const int ghost = side == 0 ? -k : n - 1 + k;
+        int src;
+        if (g_.periodic[b])
+          src = side == 0 ? n - k : k - 1;
+        else
+          src = side == 0 ? k - 1 : n - k;  // mirror
+        const bool fixed_p = pressure_bc && bc.type == GasFace::Pressure;
+        detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
+          const std::size_t s = idx + (src - ghost) * g_.stride[b];
+          f[idx] = fixed_p ? 2 * bc.pressure - f[s] : f[s];
+        });
+      }
+    }
+  }
+}
+
+template <int D>
+void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const {
+  constexpr int G = GasGrid<D>::kGhost;
+  for (int a = 0; a < D; ++a) {
+    auto& f = u[a];
+    for (int b = 0; b < D; ++b) {
+      const int n = g_.n[b];
+      const std::ptrdiff_t sb = g_.stride[b];
+      for (int side = 0; side < 2; ++side) {
+        const GasBoundary& bc = bc_[2 * b + side];
+        if (b == a) {
+          // Normal component: faces 0..n are real; ghosts -1, -2 and n+1.
+          const int last = side == 0 ? G : G - 1;
+          for (int k = 1; k <= last; ++k) {
+            const int ghost = side == 0 ? -k : n + k;
+            const int bface = side == 0 ? 0 : n;
+            detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
+              if (g_.periodic[b]) {
+                f[idx] = f[idx + (side == 0 ? n : -n) * sb];
+                return;
+              }
+              const std::size_t fb = idx + (bface - ghost) * sb;
+              const std::size_t mirror = idx + 2 * (bface - ghost) * sb;
+              f[idx] = bc.fixed_flux() ? 2 * f[fb] - f[mirror] : f[fb];
+            });
+          }
+          if (g_.periodic[b] && side == 1)
+            detail::for_each_in_plane(g_, b, n, [&](std::size_t idx) { f[idx] = f[idx - n * sb]; });
+        } else {
+          // Tangential component: ghost cells mirror the interior about the face.
+          const double uw = bc.type == GasFace::Wall ? bc.wall_velocity[a] : 0.0;
+          for (int k = 1; k <= G; ++k) {
+            const int ghost = side == 0 ? -k : n - 1 + k;
+            int src = g_.periodic[b] ? (side == 0 ? n - k : k - 1) : (side == 0 ? k - 1 : n - k);
+            detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
+              const double v = f[idx + (src - ghost) * sb];
+              switch (bc.type) {
+                case GasFace::Periodic: f[idx] = v; break;
+                case GasFace::Wall: f[idx] = 2 * uw - v; break;      // u = u_wall on the face
+                case GasFace::MassInflow: f[idx] = -v; break;        // no tangential inflow
+                case GasFace::Slip: f[idx] = v; break;               // zero shear
+                case GasFace::Outflow:
+                case GasFace::Pressure:                              // zero gradient
+                  f[idx] = f[idx + ((side == 0 ? 0 : n - 1) - ghost) * sb];
+                  break;
+              }
+            });
+          }
+        }
+      }
+    }
+  }
+}
+
+template <int D>
+void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) const {
+  for (int a = 0; a < D; ++a) {
+    const int n = g_.n[a];
+    const std::ptrdiff_t sa = g_.stride[a];
+    if (g_.periodic[a]) {
+      // Every component wraps along a periodic axis (face n is face 0).
+      for (int c = 0; c < D; ++c)
+        for (int ghost : {-2, -1, n, n + 1}) {
+          const std::ptrdiff_t shift = (ghost < 0 ? n : -n) * sa;
+          detail::for_each_in_plane(g_, a, ghost, [&](std::size_t idx) { G[c][idx] = G[c][idx + shift]; });
+        }
+      continue;
+    }
+    for (int side = 0; side < 2; ++side) {
+      const GasBoundary& bc = bc_[2 * a + side];
+      const int face = side == 0 ? 0 : n;
+      const double inward = side == 0 ? 1.0 : -1.0;
+      detail::for_each_in_plane(g_, a, face, [&](std::size_t idx) {
+        switch (bc.type) {
+          case GasFace::Wall:
+          case GasFace::Slip: G[a][idx] = 0; break;
+          case GasFace::MassInflow: G[a][idx] = inward * rho0_ * bc.velocity; break;
+          case GasFace::Outflow: G[a][idx] = G[a][idx + (side == 0 ? sa : -sa)]; break;
+          default: break;  // Pressure: solved
+        }
+      });
+    }
+  }
+}
+
+// ---- the step --------------------------------------------------------------
+
+template <int D>
+const GasStepStats& GasSolver<D>::step(const std::vector<double>& eps_e) {
+  using Clock = std::chrono::steady_clock;
+  stats_ = {};
+  eps_old_ = eps_;
+  mass_old_ = mass_;
+  for (std::size_t c : cells_) eps_[c] = eps_e[c];
+  fill_cell_ghosts(eps_, false);
+  for (int a = 0; a < D; ++a) Gn_[a] = G_[a];
+
+  auto t0 = Clock::now();
+  momentum_terms();  // 4. H^n of Eq. 22
+  update_drive();
+  tm_.momentum += std::chrono::duration<double>(Clock::now() - t0).count();
+
+  pstar_ = p_;
+  fill_cell_ghosts(pstar_, true);
+  for (int it = 0;; ++it) {
+    t0 = Clock::now();
+    predict_fluxes();                    // 4. G* from p* (Eq. A6)
+    stats_.residual = continuity_residual();  // 8. Eq. A1
+    tm_.update += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (stats_.residual <= s_.tolerance || it >= s_.max_iterations) break;
+    stats_.linear_iterations += correct_pressure();  // 5-6. Eq. A10, p = p* + p'
+    ++stats_.iterations;
+  }
+  t0 = Clock::now();
+  finish_step(true);  // 7, 9. the new state
+  tm_.update += std::chrono::duration<double>(Clock::now() - t0).count();
+  ++steps_;
+  check_finite();
+  return stats_;
+}
+
+template <int D>
+void GasSolver<D>::update_drive() {
+  if (s_.drive_axis < 0) return;
+  // The uniform pressure gradient that brings the mean mass flux along the
+  // drive axis to rho_0 U in this step (the flux a momentum update without
+  // it would give, minus the target, over what a unit gradient removes).
+  const int a = s_.drive_axis;
+  const double dt = s_.dt, ha = g_.h[a];
+  const std::ptrdiff_t sa = g_.stride[a];
+  double free_flux = 0, per_gradient = 0;
+  for (std::size_t f : solved_[a]) {
+    const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
+    const double rf = 0.5 * (rho_[f - sa] + rho_[f]);
+    const double d = 1 / (1 + dt * B_[a][f] / (ef * rf));
+    const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + ef * rf * s_.gravity[a]) -
+                        dt * ef * (p_[f] - p_[f - sa]) / ha;
+    free_flux += d * base;
+    per_gradient += d * dt * ef;
+  }
+  const double target = rho0_ * s_.drive_velocity * static_cast<double>(solved_[a].size());
+  drive_dpdx_ = (free_flux - target) / per_gradient;
+}
+
+template <int D>
+void GasSolver<D>::predict_fluxes() {
+  const double dt = s_.dt;
+  const bool ibm = !alpha_[0].empty();
+  for (int a = 0; a < D; ++a) {
+    const std::ptrdiff_t sa = g_.stride[a];
+    const double ha = g_.h[a], ga = s_.gravity[a];
+    const double drive = a == s_.drive_axis ? drive_dpdx_ : 0.0;
+    const auto& faces = solved_[a];
+    const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(faces.size());
+#pragma omp parallel for schedule(static) num_threads(s_.threads)
+    for (std::ptrdiff_t q = 0; q < nf; ++q) {
+      const std::size_t f = faces[q];
+      const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
+      const double rf = 0.5 * k_ * (pstar_[f - sa] + pstar_[f]);  // Eq. 12 at p*
+      const double mf = ef * rf;
+      const double d = 1 / (1 + dt * B_[a][f] / mf);  // semi-implicit drag
+      // Eq. A6 (momentum with the current pressure), gravity at p* so that
+      // a gas at rest in hydrostatic balance stays at rest.
+      const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + mf * ga) -
+                          dt * ef * ((pstar_[f] - pstar_[f - sa]) / ha + drive);
+      const double al = ibm ? alpha_[a][f] : 0.0;
+      G_[a][f] = (1 - al) * d * base + (ibm ? al * mf * uobj_[a][f] : 0.0);
+      dfac_[a][f] = (1 - al) * d * ef * dt / ha;  // dG / d(p_L - p_U)
+    }
+  }
+  apply_flux_boundaries(G_);
+}
+
+template <int D>
+double GasSolver<D>::continuity_residual() {
+  const double dt = s_.dt;
+  double worst = 0;
+  const std::ptrdiff_t nc = static_cast<std::ptrdiff_t>(cells_.size());
+#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(s_.threads)
+  for (std::ptrdiff_t q = 0; q < nc; ++q) {
+    const std::size_t c = cells_[q];
+    double div = 0;
+    for (int a = 0; a < D; ++a) div += (G_[a][c + g_.stride[a]] - G_[a][c]) / g_.h[a];
+    // Eq. A1 with Eq. A8: eps_e^{n+1} rho(p*) - (eps_e rho)^n + dt div G*
+    const double r = eps_[c] * k_ * pstar_[c] - mass_old_[c] + dt * div;
+    resid_[c] = r;
+    worst = std::max(worst, std::abs(r) / mass_old_[c]);
+  }
+  return worst;
+}
+
+template <int D>
+void GasSolver<D>::finish_step(bool advance_mass) {
+  const double dt = s_.dt;
+  // Eq. A1 with the converged fluxes: every cell conserves its mass.
+  for (std::size_t c : cells_) {
+    double div = 0;
+    for (int a = 0; a < D; ++a) div += (G_[a][c + g_.stride[a]] - G_[a][c]) / g_.h[a];
+    if (advance_mass) mass_[c] = mass_old_[c] - dt * div;
+    rho_[c] = mass_[c] / eps_[c];
+    p_[c] = rho_[c] / k_;  // Eq. 12
+  }
+  fill_cell_ghosts(p_, true);
+  for (std::size_t k = 0; k < p_.size(); ++k) rho_[k] = k_ * p_[k];
+  // Velocities u = G / (eps_e rho) on the real faces.
+  for (int a = 0; a < D; ++a) {
+    const std::ptrdiff_t sa = g_.stride[a];
+    const int n = g_.n[a];
+    for (std::size_t c : cells_) {
+      const auto i = g_.coords(c)[a];
+      auto set = [&](std::size_t f) {
+        const double mf = 0.25 * (eps_[f - sa] + eps_[f]) * (rho_[f - sa] + rho_[f]);
+        u_[a][f] = G_[a][f] / mf;
+      };
+      set(c);
+      if (i == n - 1) set(c + sa);
+    }
+  }
+  fill_velocity_ghosts(u_);
+  // Pressure gradient at the faces (Eq. 3's grad p), with the drive's.
+  for (int a = 0; a < D; ++a) {
+    const std::ptrdiff_t sa = g_.stride[a];
+    const double drive = a == s_.drive_axis ? drive_dpdx_ : 0.0;
+    for (std::size_t f : solved_[a]) gradp_[a][f] = (p_[f] - p_[f - sa]) / g_.h[a] + drive;
+  }
+  // Convective CFL number of the explicit terms.
+  double worst = 0;
+  std::size_t where = cells_[0];
+  for (std::size_t c : cells_) {
+    double cfl = 0;
+    for (int a = 0; a < D; ++a)
+      cfl += std::max(std::abs(u_[a][c]), std::abs(u_[a][c + g_.stride[a]])) * dt / g_.h[a];
+    if (cfl > worst) {
+      worst = cfl;
+      where = c;
+    }
+  }
+  stats_.max_cfl = worst;
+  if (worst > 1.0 && steps_ > 0) {
+    std::ostringstream m;
+    const auto i = g_.coords(where);
+    m << "gas step " << steps_ + 1 << ": the convective CFL number reached " << worst << " in cell (";
+    for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
+    m << "); the explicit momentum terms are unstable above 1: lower [gas] time_step below "
+      << dt / worst << " s";
+    throw RunError(m.str());
+  }
+}
+
+template <int D>
+void GasSolver<D>::check_finite() const {
+  for (std::size_t c : cells_) {
+    bool ok = std::isfinite(p_[c]) && p_[c] > 0;
+    for (int a = 0; a < D; ++a) ok = ok && std::isfinite(u_[a][c]);
+    if (!ok) {
+      std::ostringstream m;
+      const auto i = g_.coords(c);
+      m << "gas step " << steps_ << ": non-finite or non-positive gas state in cell (";
+      for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
+      m << "): p = " << p_[c];
+      for (int a = 0; a < D; ++a) m << ", u" << "xyz"[a] << " = " << u_[a][c];
+      throw RunError(m.str());
+    }
+  }
+}
+
+template class GasSolver<2>;
+template class GasSolver<3>;
+
+}  // namespace ibdem

@@ -1,0 +1,97 @@
+// Steps 5-6 of the procedure: the pressure-correction equation (Eqs.
+// A7-A20) for every interior cell, solved with BiCGSTAB (the system is not
+// symmetric once bodies move: the a'' terms, Eqs. A12-A18).
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "gas_internal.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+template <int D>
+long GasSolver<D>::correct_pressure() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  Linear& L = *lin_;
+  double* val = L.A.valuePtr();
+  std::fill(val, val + L.A.nonZeros(), 0.0);
+  const double dt = s_.dt;
+  const bool ibm = !alpha_[0].empty();
+  const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(cells_.size());
+#pragma omp parallel for schedule(static) num_threads(s_.threads)
+  for (std::ptrdiff_t r = 0; r < N; ++r) {
+    const std::size_t c = cells_[r];
+    const auto i = g_.coords(c);
+    const double scale = 1 / (eps_[c] * k_);
+    double diag = eps_[c] * k_;  // Eq. A8: d(eps_e rho)/dp
+    for (int a = 0; a < D; ++a) {
+      const std::ptrdiff_t sa = g_.stride[a];
+      const double w = dt / g_.h[a];
+      const bool per = g_.periodic[a];
+      const bool at_lo = !per && i[a] == 0, at_hi = !per && i[a] == g_.n[a] - 1;
+      // Next to an outflow face the boundary flux copies the flux below it
+      // (zero gradient), so the two cancel in this cell's balance.
+      if ((at_lo && bc_[2 * a].type == GasFace::Outflow) || (at_hi && bc_[2 * a + 1].type == GasFace::Outflow)) continue;
+      // a'' of Eqs. A12-A18: the object's share of the face flux, alpha M/(2RT) eps_e U_obj (p_L + p_U)
+      auto object_term = [&](std::size_t f) {
+        return ibm ? 0.25 * alpha_[a][f] * (eps_[f - sa] + eps_[f]) * k_ * uobj_[a][f] : 0.0;
+      };
+      // Lower face: G = G* - c (p'_O - p'_W) + e (p'_W + p'_O), enters with -dt/h.
+      if (!at_lo || bc_[2 * a].type == GasFace::Pressure) {
+        const double cf = dfac_[a][c], e = object_term(c);
+        if (at_lo)
+          diag += 2 * w * cf;  // fixed pressure on the face: p'_W = -p'_O
+        else {
+          diag += w * (cf - e);                                  // a'_W of Eq. A11 in a_O (Eq. A19)
+          val[L.pos[r][1 + 2 * a]] += scale * w * (-cf - e);     // a'_W + a''_W
+        }
+      }
+      // Upper face: G = G* - c (p'_E - p'_O) + e (p'_O + p'_E), enters with +dt/h.
+      if (!at_hi || bc_[2 * a + 1].type == GasFace::Pressure) {
+        const std::size_t f = c + sa;
+        const double cf = dfac_[a][f], e = object_term(f);
+        if (at_hi)
+          diag += 2 * w * cf;
+        else {
+          diag += w * (cf + e);                                  // a'_E of Eq. A13 in a_O
+          val[L.pos[r][2 + 2 * a]] += scale * w * (-cf + e);     // a'_E + a''_E
+        }
+      }
+    }
+    val[L.pos[r][0]] += scale * diag;
+    L.b[r] = -resid_[c] * scale;  // b of Eq. A20, in Pa
+  }
+  const auto t1 = Clock::now();
+  tm_.assembly += std::chrono::duration<double>(t1 - t0).count();
+
+  const double bnorm = L.b.norm();
+  long iters = 0;
+  if (bnorm > 0) {
+    // Solve to a tenth of the SIMPLE tolerance, in Pa, per cell (rms).
+    const double target = 0.1 * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
+    L.solver.setTolerance(std::clamp(target / bnorm, 1e-14, 0.1));
+    L.solver.compute(L.A);
+    const bool first = stats_.iterations == 0;
+    if (first)
+      L.x = L.solver.solveWithGuess(L.b, L.warm);
+    else
+      L.x = L.solver.solveWithGuess(L.b, Eigen::VectorXd::Zero(N));
+    iters = static_cast<long>(L.solver.iterations());
+    if (!L.x.allFinite())
+      throw RunError("gas step " + std::to_string(steps_ + 1) +
+                     ": the pressure-correction solve (Eq. A10) gave non-finite values");
+    if (first) L.warm = L.x;
+    for (std::ptrdiff_t r = 0; r < N; ++r) pstar_[cells_[r]] += L.x[r];  // Eq. A5
+    fill_cell_ghosts(pstar_, true);
+  }
+  tm_.linear += std::chrono::duration<double>(Clock::now() - t1).count();
+  return iters;
+}
+
+template long GasSolver<2>::correct_pressure();
+template long GasSolver<3>::correct_pressure();
+
+}  // namespace ibdem

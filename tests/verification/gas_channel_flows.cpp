@@ -1,0 +1,97 @@
+// Plane Poiseuille and Couette flow on the staggered grid: the observed
+// order of the velocity error under grid refinement.
+//
+// Poiseuille: a channel of height H between no-slip walls, periodic along
+// x, driven by a body force (gravity along x); the steady profile is
+// u = rho g y (H - y) / (2 mu). The central differences of the viscous
+// term are exact for a parabola; the error comes from the no-slip wall
+// (the ghost value mirrors the first cell), O(h^2).
+// Couette: the upper wall starts moving at U at t = 0 (Stokes' second
+// problem in a channel); the exact profile at time t is the series
+//   u = U y/H + sum_k 2U (-1)^k / (k pi) sin(k pi y/H) exp(-k^2 pi^2 nu t / H^2).
+// The steady Couette profile is linear and reproduced exactly, so the
+// transient is the test: explicit Euler in time with dt proportional to
+// h^2 (dt = 0.2 h^2 / nu) makes the total error O(h^2).
+// Required: observed order >= 1.8 between the two finest grids (the issue's
+// figure; 2 is the design order, 1.8 leaves room for the pre-asymptotic
+// range of the coarse grids).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "gas_fixture.hpp"
+
+using namespace ibdem;
+
+namespace {
+
+constexpr double H = 1e-3, mu = 1.8e-5;
+
+test::GasBox<2> channel(int ny) {
+  test::GasBox<2> b;
+  b.n = {4, ny};
+  b.lo = {0, 0};
+  b.hi = {4 * H / ny, H};
+  b.periodic = {true, false};
+  b.s.viscosity = mu;
+  b.s.tolerance = 1e-12;
+  return b;
+}
+
+double order(double e_coarse, double e_fine) { return std::log(e_coarse / e_fine) / std::log(2.0); }
+
+}  // namespace
+
+TEST_CASE("plane Poiseuille flow converges at second order", "[gas][verification]") {
+  const double gx = 1.0;  // m/s^2 body force along x
+  std::vector<double> errs;
+  for (int ny : {8, 16, 32}) {
+    auto b = channel(ny);
+    b.s.gravity = {gx, 0, 0};
+    b.s.vertical_axis = 1;
+    const double h = H / ny;
+    auto g0 = b.make();
+    const double rho = g0.initial_density(), nu = mu / rho;
+    b.s.dt = 0.2 * h * h / nu;
+    auto g = b.make();
+    // Run to steady state: 20 decay times H^2 / (pi^2 nu) of the slowest mode.
+    const int steps = static_cast<int>(20 * H * H / (M_PI * M_PI * nu) / b.s.dt) + 1;
+    for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+    const double e = test::channel_error(g, [&](double y) { return rho * gx * y * (H - y) / (2 * mu); });
+    const double umax = rho * gx * H * H / (8 * mu);
+    std::printf("Poiseuille ny = %3d  steps %6d  max error %.3e m/s (%.2e of u_max)\n", ny, steps, e, e / umax);
+    errs.push_back(e);
+  }
+  for (std::size_t k = 1; k < errs.size(); ++k) std::printf("  order %.3f\n", order(errs[k - 1], errs[k]));
+  CHECK(order(errs[errs.size() - 2], errs.back()) >= 1.8);
+}
+
+TEST_CASE("transient Couette flow converges at second order", "[gas][verification]") {
+  const double U = 0.01;
+  std::vector<double> errs;
+  for (int ny : {8, 16, 32, 64}) {
+    auto b = channel(ny);
+    b.bc[3].type = GasFace::Wall;
+    b.bc[3].wall_velocity = {U, 0, 0};
+    const double h = H / ny;
+    auto g0 = b.make();
+    const double rho = g0.initial_density(), nu = mu / rho;
+    const double t_end = 0.05 * H * H / nu;
+    const int steps = static_cast<int>(std::ceil(t_end / (0.2 * h * h / nu)));
+    b.s.dt = t_end / steps;
+    auto g = b.make();
+    for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+    auto exact = [&](double y) {
+      double u = U * y / H;
+      for (int k = 1; k <= 400; ++k)
+        u += 2 * U * (k % 2 ? -1.0 : 1.0) / (k * M_PI) * std::sin(k * M_PI * y / H) *
+             std::exp(-k * k * M_PI * M_PI * nu * t_end / (H * H));
+      return u;
+    };
+    const double e = test::channel_error(g, exact);
+    std::printf("Couette    ny = %3d  steps %6d  max error %.3e m/s (%.2e of U)\n", ny, steps, e, e / U);
+    errs.push_back(e);
+  }
+  for (std::size_t k = 1; k < errs.size(); ++k) std::printf("  order %.3f\n", order(errs[k - 1], errs[k]));
+  CHECK(order(errs[errs.size() - 2], errs.back()) >= 1.8);
+}
