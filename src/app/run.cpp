@@ -31,9 +31,6 @@ using Clock = std::chrono::steady_clock;
 // What the scene asks for that this version cannot do yet: refused before
 // anything runs, rather than run without it.
 void refuse_unbuilt(const Scene& s) {
-  if (s.gas)
-    throw InputError(s.file + ": [gas]: the gas solver is not part of this version of ibdem yet; "
-                              "remove the [gas] table to run the particles in vacuum");
   if (!s.bodies.empty())
     throw InputError(s.file + ": [[bodies]]: immersed bodies are not part of this version of ibdem yet; "
                               "remove the [[bodies]] tables");
@@ -76,6 +73,16 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double dt = sim.dem_time_step();
   std::vector<std::string> warnings;
   const auto limits = stability_limits(s, dt, warnings);
+  enforce_hard_limits(s, limits);
+  GasSolver<D>* gas = sim.gas();
+  if (auto* c = sim.coupling(); c && c->floored_cells() > 0)
+    warnings.push_back("at the start " + std::to_string(c->floored_cells()) +
+                       " gas cells had a void fraction below 0.05 (lowest " + std::to_string(c->min_raw_void_fraction()) +
+                       "): cells smaller than the particles? They are held at 0.05");
+  const double mass0 = gas ? gas->total_mass() : 0.0;
+  bool closed = gas != nullptr;
+  if (gas)
+    for (const auto& b : gas->boundaries()) closed = closed && !b.open();
   // Outputs the scene asks for that this version does not write yet: said
   // plainly in the report, never silently dropped.
   if (s.output.checkpoint_interval > 0)
@@ -86,10 +93,15 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                        " s before the particles came to rest (rms speed above settle_speed)");
 
   auto probes = make_particle_probes<D>(s, dem.particles().size());
+  if (gas)
+    for (auto& p : make_gas_probes<D>(s, *gas)) probes.push_back(std::move(p));
   for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
   std::vector<double> next_sample(probes.size(), 0.0);
 
-  const std::uint64_t n_steps = static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
+  // DEM steps to end_time, rounded up to whole gas steps.
+  const std::uint64_t sub = static_cast<std::uint64_t>(sim.dem_steps_per_gas_step());
+  std::uint64_t n_steps = static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
+  n_steps = (n_steps + sub - 1) / sub * sub;
   const double setup_wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   Progress progress(end_time, o.quiet);
   double probe_seconds = 0;
@@ -98,7 +110,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     for (std::size_t k = 0; k < probes.size(); ++k) {
       const double iv = probes[k]->spec().interval;
       if (force || iv == 0 || t >= next_sample[k] - 1e-6 * dt) {
-        probes[k]->sample(t, dem.particles());
+        probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas});
         next_sample[k] += iv;
         while (iv > 0 && next_sample[k] <= t) next_sample[k] += iv;
       }
@@ -131,8 +143,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
         res.exit_code = kExitInterrupted;
         break;
       }
-      dem.step();  // 1. particles (Eqs. 1-2)
-      ++step;
+      step += static_cast<std::uint64_t>(sim.advance());  // the paper's procedure, steps 1-9
       const double t = step * dt;
       sample(t, false);
       if (frames && t >= next_frame - 1e-6 * dt) write_frame(t);
@@ -149,7 +160,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
   progress.done(sim_time, step, dem.particles().size());
   for (auto& p : probes) {
-    p->finish(sim_time, dem.particles());
+    p->finish(sim_time, ProbeInput<D>{dem.particles(), gas});
     p->flush();
   }
   if (res.status == "interrupted")
@@ -162,6 +173,30 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   Json::Object timings;
   timings.num("setup", setup_wall).num("contacts", tm.contacts).num("neighbor", tm.neighbor)
       .num("integration", tm.integration).num("probes", probe_seconds);
+  const GasRunStats& gst = sim.gas_stats();
+  Json::Object gas_json;
+  if (gas) {
+    timings.num("coupling", gst.coupling_seconds).num("gas", gst.gas_seconds);
+    const auto& gt = gas->timings();
+    Json::Object gas_phases;
+    gas_phases.num("momentum", gt.momentum).num("assembly", gt.assembly).num("linear_solver", gt.linear)
+        .num("update", gt.update);
+    timings.add("gas_phases", gas_phases.dump(4));
+    const double n = gst.steps ? static_cast<double>(gst.steps) : 1.0;
+    gas_json.integer("steps", static_cast<std::int64_t>(gst.steps))
+        .num("simple_iterations_mean", gst.simple_iterations / n)
+        .integer("simple_iterations_max", gst.max_simple_iterations)
+        .num("linear_iterations_mean", gst.linear_iterations / n)
+        .num("residual_max", gst.max_residual)
+        .integer("unconverged_steps", static_cast<std::int64_t>(gst.unconverged))
+        .num("cfl_max", gst.max_cfl)
+        .num("mass_initial", mass0)
+        .num("mass_final", gas->total_mass());
+    if (s.gas->has_drive) gas_json.num("drive_pressure_gradient", gas->drive_gradient());
+    if (gst.unconverged > 0)
+      warnings.push_back(std::to_string(gst.unconverged) + " gas steps ended the SIMPLE loop above [gas] tolerance " +
+                         "(largest residual " + std::to_string(gst.max_residual) + "); raise max_iterations");
+  }
   if (frames) timings.num("output", output_seconds);
   Json::Object probes_json;
   for (const auto& p : probes) {
@@ -182,14 +217,15 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .num("wall_seconds", wall)
       .num("loop_wall_seconds", loop_wall)
       .integer("dem_steps", static_cast<std::int64_t>(step))
-      .integer("gas_steps", 0)
-      .num("dem_time_step", dt)
-      .null("gas_time_step")
-      .integer("particles", static_cast<std::int64_t>(dem.particles().size()))
-      .integer("cells", 0)
-      .num("particle_steps_per_second", loop_wall > 0 ? dem.particles().size() * static_cast<double>(step) / loop_wall : 0)
-      .null("gas_mass_drift")
-      .integer("threads", threads)
+      .integer("gas_steps", static_cast<std::int64_t>(gst.steps))
+      .num("dem_time_step", dt);
+  if (gas) r.num("gas_time_step", gas->dt()); else r.null("gas_time_step");
+  r.integer("particles", static_cast<std::int64_t>(dem.particles().size()))
+      .integer("cells", gas ? static_cast<std::int64_t>(gas->grid().cells) : 0)
+      .num("particle_steps_per_second", loop_wall > 0 ? dem.particles().size() * static_cast<double>(step) / loop_wall : 0);
+  // Relative change of the gas mass where no gas crosses the boundary.
+  if (gas && closed) r.num("gas_mass_drift", (gas->total_mass() - mass0) / mass0); else r.null("gas_mass_drift");
+  r.integer("threads", threads)
       .integer("frames", frames ? static_cast<std::int64_t>(frames->frames()) : 0)
       .integer("neighbor_builds", dem.neighbor_builds())
       .integer("listed_pairs", static_cast<std::int64_t>(dem.listed_pairs()))
@@ -200,6 +236,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .add("warnings", Json::array(warn_json))
       .add("stability", limits_json(limits))
       .add("probes", probes_json.dump(2));
+  if (gas) r.add("gas", gas_json.dump(2));
   if (!res.message.empty()) r.str("error", res.message);
   std::ofstream rep(fs::path(res.out_dir) / "report.json");
   rep << r.dump() << "\n";
@@ -230,13 +267,25 @@ void check_dim(const Scene& s, std::ostream& out) {
     else
       out << "from " << sp.file << "\n";
   }
-  out << "gas        " << (s.gas ? "yes" : "none (vacuum)") << "\nbodies     " << s.bodies.size() << "\n\n";
+  if (s.gas) {
+    const auto& gs = *s.gas;
+    out << "gas        " << gs.cells[0];
+    for (int k = 1; k < D; ++k) out << " x " << gs.cells[k];
+    out << " cells of";
+    for (int k = 0; k < D; ++k) out << (k ? " x " : " ") << (s.upper[k] - s.lower[k]) / gs.cells[k];
+    const int sub = gas_substeps(s, dt);
+    out << " m; time step " << sub * dt << " s (" << sub << " DEM steps)\n";
+  } else {
+    out << "gas        none (vacuum)\n";
+  }
+  out << "bodies     " << s.bodies.size() << "\n\n";
   out << "stability (time-step limits)\n";
   for (const auto& l : limits)
     out << "  " << std::left << std::setw(28) << l.name << " limit " << std::setw(12) << l.limit << " s  used "
         << std::setw(12) << l.used << " s  " << (l.violated() ? (l.hard ? "REFUSED" : "WARNING") : "ok") << "  ("
         << l.detail << ")\n";
   for (const auto& w : warnings) out << "warning: " << w << "\n";
+  enforce_hard_limits(s, limits);
 }
 
 }  // namespace

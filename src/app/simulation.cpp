@@ -20,7 +20,7 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
 }
 
 template <int D>
-Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed) {
+Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), threads_(threads) {
   Particles<D> p;
   create_particles<D>(s, rng_, p);
   dt_ = resolve_dem_time_step(s);
@@ -42,6 +42,91 @@ Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed) {
   bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
   if (any_settle) settle();
   assign_bands();
+  if (s.gas) make_gas();
+}
+
+template <int D>
+GasGrid<D> gas_grid(const Scene& s, double mean_diameter) {
+  std::array<int, D> n{};
+  std::array<double, D> lo{}, hi{};
+  std::array<bool, D> per{};
+  for (int a = 0; a < D; ++a) {
+    n[a] = s.gas->cells[a];
+    lo[a] = s.lower[a];
+    hi[a] = s.upper[a];
+    per[a] = s.periodic[a];
+  }
+  return GasGrid<D>(n, lo, hi, per, s.depth.value_or(mean_diameter));
+}
+
+template <int D>
+void Simulation<D>::make_gas() {
+  const GasSpec& gs = *s_.gas;
+  auto& p = dem_->particles();
+  double dsum = 0;
+  for (double r : p.radius) dsum += 2 * r;
+  const double dmean = p.size() ? dsum / p.size() : 0;
+  GasGrid<D> grid = gas_grid<D>(s_, dmean);
+  GasSettings gset;
+  sub_ = gas_substeps(s_, dt_);
+  gset.dt = sub_ * dt_;
+  gset.temperature = gs.temperature;
+  gset.molar_mass = gs.molar_mass;
+  gset.viscosity = gs.viscosity;
+  gset.bulk_viscosity = gs.bulk_viscosity;
+  gset.pressure = gs.pressure;
+  gset.tolerance = gs.tolerance;
+  gset.max_iterations = gs.max_iterations;
+  for (int a = 0; a < 3; ++a) gset.gravity[a] = s_.gravity[a];
+  gset.vertical_axis = s_.vertical_axis();
+  if (gs.has_drive) {
+    gset.drive_axis = gs.drive_axis;
+    gset.drive_velocity = gs.drive_superficial_velocity;
+  }
+  gset.threads = threads_;
+  std::array<GasBoundary, 2 * D> bc{};
+  for (int f = 0; f < 2 * D; ++f) {
+    bc[f].type = gas_face_type(gs.boundaries[f].type);
+    bc[f].velocity = gs.boundaries[f].velocity;
+    bc[f].pressure = gs.boundaries[f].pressure;
+    for (int a = 0; a < 3; ++a) bc[f].wall_velocity[a] = gs.boundaries[f].wall_velocity[a];
+  }
+  gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc);
+  coupling_ = std::make_unique<GasParticleCoupling<D>>(grid);
+  // The gas at rest over the (settled) bed, and the forces it exerts.
+  gas_->initialize(coupling_->void_fraction(p));
+  coupling_->deposit_drag(p, *gas_);
+  coupling_->particle_forces(p, *gas_, dem_->external_force());
+}
+
+template <int D>
+int Simulation<D>::advance() {
+  if (!gas_) {
+    dem_->step();  // 1. particles (Eqs. 1-2)
+    return 1;
+  }
+  using Clock = std::chrono::steady_clock;
+  for (int k = 0; k < sub_; ++k) dem_->step();  // 1. particles, the gas's force held
+  auto& p = dem_->particles();
+  auto t0 = Clock::now();
+  const auto& eps = coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
+  coupling_->deposit_drag(p, *gas_);             //    drag coefficients (Eqs. 5, 11)
+  auto t1 = Clock::now();
+  const GasStepStats& st = gas_->step(eps);        // 4-9. the gas (Eqs. 18-22, A1-A20)
+  auto t2 = Clock::now();
+  coupling_->particle_forces(p, *gas_, dem_->external_force());  // Eq. 3 for the next steps
+  auto t3 = Clock::now();
+  auto& g = gas_stats_;
+  ++g.steps;
+  g.simple_iterations += static_cast<std::uint64_t>(st.iterations);
+  g.linear_iterations += static_cast<std::uint64_t>(st.linear_iterations);
+  g.max_simple_iterations = std::max(g.max_simple_iterations, st.iterations);
+  g.max_residual = std::max(g.max_residual, st.residual);
+  g.max_cfl = std::max(g.max_cfl, st.max_cfl);
+  if (st.residual > gas_->settings().tolerance) ++g.unconverged;
+  g.coupling_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
+  g.gas_seconds += std::chrono::duration<double>(t2 - t1).count();
+  return sub_;
 }
 
 template <int D>
@@ -99,6 +184,8 @@ void Simulation<D>::assign_bands() {
   }
 }
 
+template GasGrid<2> gas_grid<2>(const Scene&, double);
+template GasGrid<3> gas_grid<3>(const Scene&, double);
 template class Simulation<2>;
 template class Simulation<3>;
 

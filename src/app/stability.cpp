@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "ibdem/coupling/drag/di_felice.hpp"
 #include "ibdem/dem/insertion.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/time_step.hpp"
@@ -98,7 +99,72 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     if (s.wall_material >= 0)
       pair_limit(a, s.wall_material, 0.0, s.materials[s.species[a].material].name + "-wall");
   }
+  if (s.gas) gas_limits(s, dt, rmin, out, warnings);
   return out;
+}
+
+void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits) {
+  for (const auto& l : limits)
+    if (l.hard && l.violated()) {
+      std::ostringstream m;
+      const bool gas = l.name.rfind("gas_", 0) == 0;
+      m << s.file << ": " << (gas ? "[gas] time_step" : "[dem] time_step") << " = " << l.used << " s is above the "
+        << l.name << " limit " << l.limit << " s (" << l.detail << "); lower it below " << l.limit << " s";
+      throw InputError(m.str());
+    }
+}
+
+int gas_substeps(const Scene& s, double dem_dt) {
+  if (!s.gas) return 1;
+  return std::max(1, static_cast<int>(std::lround(s.gas->time_step / dem_dt)));
+}
+
+void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, std::vector<StepLimit>& out,
+                std::vector<std::string>& warnings) {
+  const GasSpec& gs = *s.gas;
+  const double dt = gas_substeps(s, dem_dt) * dem_dt;
+  const double rho0 = gs.molar_mass / (8.314472 * gs.temperature) * gs.pressure;  // Eq. 12
+  double inv_h2 = 0, h_min = 1e300;
+  for (int a = 0; a < s.dimensions; ++a) {
+    const double h = (s.upper[a] - s.lower[a]) / gs.cells[a];
+    inv_h2 += 1 / (h * h);
+    h_min = std::min(h_min, h);
+  }
+  // Explicit viscous term (forward Euler, central differences): the
+  // normal stress diffuses with (4/3 mu + mu_b) / rho.
+  {
+    const double nu = (4.0 / 3.0 * gs.viscosity + gs.bulk_viscosity) / rho0;
+    std::ostringstream d;
+    d << "explicit viscous diffusion, 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho = " << nu << " m2/s";
+    out.push_back({"gas_viscous_diffusion", 1 / (2 * nu * inv_h2), dt, true, d.str()});
+  }
+  // Explicit convection (TVD): CFL <= 1 (checked every gas step as well).
+  // Expected speed: the fastest boundary or drive velocity, interstitial in a packed bed.
+  {
+    double u = 0;
+    for (const auto& b : gs.boundaries) u = std::max(u, std::abs(b.velocity));
+    if (gs.has_drive) u = std::max(u, std::abs(gs.drive_superficial_velocity));
+    u /= 0.4;
+    std::ostringstream d;
+    d << "convective CFL 1 at the expected interstitial speed " << u
+      << " m/s (boundary velocity / 0.4); the run also stops if any cell exceeds CFL 1";
+    StepLimit l{"gas_convection", u > 0 ? h_min / u : 1e300, dt, false, d.str()};
+    if (l.violated()) warnings.push_back("gas time step " + std::to_string(dt) + " s is above the convective limit " +
+                                         std::to_string(l.limit) + " s at the expected gas speed");
+    out.push_back(l);
+  }
+  // Particle drag relaxation m / beta: the drag is held over a gas step, so
+  // the step must stay below it. Worst case: the smallest particle of each
+  // species in a packed bed (eps = 0.4) at Re -> 0 (Di Felice, largest beta/m).
+  for (std::size_t k = 0; k < s.species.size(); ++k) {
+    const MaterialSpec& m = s.materials[s.species[k].material];
+    const double d = 2 * rmin[k];
+    const double mass = m.density * M_PI / 6 * d * d * d;
+    const double beta = drag::DiFelice::beta(rho0, gs.viscosity, d, 0.4, 0.0);
+    std::ostringstream det;
+    det << "particle drag relaxation m / beta of " << m.name << " d = " << d << " m in a packed bed (eps = 0.4)";
+    out.push_back({"gas_drag_relaxation_" + m.name, mass / beta, dt, true, det.str()});
+  }
 }
 
 }  // namespace ibdem

@@ -20,76 +20,6 @@ GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, double eps_f
   eps_.assign(g_.total, 1.0);
 }
 
-// Hat weights on the grid of points lower + (j + shift) h along each axis
-// (shift 0.5: cell centres, 0: faces); indices outside [lo, hi] are folded
-// onto the nearest end, periodic axes wrap.
-template <int D>
-typename GasParticleCoupling<D>::Stencil GasParticleCoupling<D>::cell_stencil(const Vec<D>& x) const {
-  std::array<std::array<int, 2>, D> j{};
-  std::array<std::array<double, 2>, D> w{};
-  for (int b = 0; b < D; ++b) {
-    const double s = (x[b] - g_.lower[b]) / g_.h[b] - 0.5;
-    const double j0 = std::floor(s);
-    const double t = s - j0;
-    const int n = g_.n[b];
-    for (int k = 0; k < 2; ++k) {
-      int jj = static_cast<int>(j0) + k;
-      jj = g_.periodic[b] ? ((jj % n) + n) % n : std::clamp(jj, 0, n - 1);
-      j[b][k] = jj;
-      w[b][k] = k ? t : 1 - t;
-    }
-  }
-  Stencil st;
-  for (int c = 0; c < kCorners; ++c) {
-    std::array<int, D> i{};
-    double wc = 1;
-    for (int b = 0; b < D; ++b) {
-      const int k = (c >> b) & 1;
-      i[b] = j[b][k];
-      wc *= w[b][k];
-    }
-    st.idx[c] = g_.index(i);
-    st.w[c] = wc;
-  }
-  return st;
-}
-
-template <int D>
-typename GasParticleCoupling<D>::Stencil GasParticleCoupling<D>::face_stencil(const Vec<D>& x, int a) const {
-  std::array<std::array<int, 2>, D> j{};
-  std::array<std::array<double, 2>, D> w{};
-  for (int b = 0; b < D; ++b) {
-    const double s = (x[b] - g_.lower[b]) / g_.h[b] - (b == a ? 0.0 : 0.5);
-    const double j0 = std::floor(s);
-    const double t = s - j0;
-    const int n = g_.n[b];
-    for (int k = 0; k < 2; ++k) {
-      int jj = static_cast<int>(j0) + k;
-      if (g_.periodic[b])
-        jj = ((jj % n) + n) % n;
-      else if (b == a)
-        jj = std::clamp(jj, 1, n - 1);  // the solved faces of component a
-      else
-        jj = std::clamp(jj, 0, n - 1);
-      j[b][k] = jj;
-      w[b][k] = k ? t : 1 - t;
-    }
-  }
-  Stencil st;
-  for (int c = 0; c < kCorners; ++c) {
-    std::array<int, D> i{};
-    double wc = 1;
-    for (int b = 0; b < D; ++b) {
-      const int k = (c >> b) & 1;
-      i[b] = j[b][k];
-      wc *= w[b][k];
-    }
-    st.idx[c] = g_.index(i);
-    st.w[c] = wc;
-  }
-  return st;
-}
-
 template <int D>
 const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles<D>& p) {
   const std::size_t n = p.size();
@@ -97,8 +27,8 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   face_w_.resize(n);
   std::vector<double> vp(g_.total, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    cell_w_[i] = cell_stencil(p.x[i]);
-    for (int a = 0; a < D; ++a) face_w_[i][a] = face_stencil(p.x[i], a);
+    cell_w_[i] = grid_stencil(g_, p.x[i]);
+    for (int a = 0; a < D; ++a) face_w_[i][a] = grid_stencil(g_, p.x[i], a);
     const double v = sphere_volume(p.radius[i]);
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
   }
@@ -124,9 +54,9 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& g
   const auto& rho = gas.density();
 #pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
   for (std::size_t i = 0; i < n; ++i) {
-    const double e = gather(cell_w_[i], eps), r = gather(cell_w_[i], rho);
+    const double e = cell_w_[i].gather(eps), r = cell_w_[i].gather(rho);
     Vec<D> slip;
-    for (int a = 0; a < D; ++a) slip[a] = gather(face_w_[i][a], gas.velocity(a)) - p.v[i][a];
+    for (int a = 0; a < D; ++a) slip[a] = face_w_[i][a].gather(gas.velocity(a)) - p.v[i][a];
     beta_[i] = drag::DiFelice::beta(r, mu, 2 * p.radius[i], e, norm(slip));  // Eqs. 3, 5
     v_dep_[i] = p.v[i];
   }
@@ -158,10 +88,10 @@ void GasParticleCoupling<D>::particle_forces(const Particles<D>& p, const GasSol
     const double vp = sphere_volume(p.radius[i]);
     for (int a = 0; a < D; ++a) {
       const auto& st = face_w_[i][a];
-      const double u = gather(st, gas.velocity(a));
+      const double u = st.gather(gas.velocity(a));
       drag_[i][a] = beta_[i] * (u - v_dep_[i][a]);  // eps f_d
       // Eq. 3: -v_p grad p + v_p div tau + eps f_d
-      force[i][a] = vp * (-gather(st, gas.pressure_gradient(a)) + gather(st, gas.stress_divergence(a))) + drag_[i][a];
+      force[i][a] = vp * (-st.gather(gas.pressure_gradient(a)) + st.gather(gas.stress_divergence(a))) + drag_[i][a];
     }
   }
 }

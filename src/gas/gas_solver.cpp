@@ -243,7 +243,9 @@ const GasStepStats& GasSolver<D>::step(const std::vector<double>& eps_e) {
     predict_fluxes();                    // 4. G* from p* (Eq. A6)
     stats_.residual = continuity_residual();  // 8. Eq. A1
     tm_.update += std::chrono::duration<double>(Clock::now() - t0).count();
-    if (stats_.residual <= s_.tolerance || it >= s_.max_iterations) break;
+    // At least one correction: the pressure must be implicit, or sound
+    // waves (c dt / h of order 1-10 here) grow from round-off.
+    if ((it > 0 && stats_.residual <= s_.tolerance) || it >= s_.max_iterations) break;
     stats_.linear_iterations += correct_pressure();  // 5-6. Eq. A10, p = p* + p'
     ++stats_.iterations;
   }
@@ -303,6 +305,8 @@ void GasSolver<D>::predict_fluxes() {
       G_[a][f] = (1 - al) * d * base + (ibm ? al * mf * uobj_[a][f] : 0.0);
       dfac_[a][f] = (1 - al) * d * ef * dt / ha;  // dG / d(p_L - p_U)
     }
+    if (g_.periodic[a])  // face n is face 0
+      detail::for_each_in_plane(g_, a, g_.n[a], [&](std::size_t idx) { dfac_[a][idx] = dfac_[a][idx - g_.n[a] * sa]; });
   }
   apply_flux_boundaries(G_);
 }

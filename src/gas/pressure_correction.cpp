@@ -36,6 +36,7 @@ long GasSolver<D>::correct_pressure() {
       // (zero gradient), so the two cancel in this cell's balance.
       if ((at_lo && bc_[2 * a].type == GasFace::Outflow) || (at_hi && bc_[2 * a + 1].type == GasFace::Outflow)) continue;
       // a'' of Eqs. A12-A18: the object's share of the face flux, alpha M/(2RT) eps_e U_obj (p_L + p_U)
+      // (alpha and U_obj are read on face n of a periodic axis too: set it to face 0's values)
       auto object_term = [&](std::size_t f) {
         return ibm ? 0.25 * alpha_[a][f] * (eps_[f - sa] + eps_[f]) * k_ * uobj_[a][f] : 0.0;
       };
@@ -70,9 +71,10 @@ long GasSolver<D>::correct_pressure() {
   const double bnorm = L.b.norm();
   long iters = 0;
   if (bnorm > 0) {
-    // Solve to a tenth of the SIMPLE tolerance, in Pa, per cell (rms).
-    const double target = 0.1 * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
-    L.solver.setTolerance(std::clamp(target / bnorm, 1e-14, 0.1));
+    // Solve to a hundredth of the SIMPLE tolerance, in Pa, per cell (rms),
+    // and by at least a factor 100.
+    const double target = 0.01 * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
+    L.solver.setTolerance(std::clamp(target / bnorm, 1e-14, 1e-2));
     L.solver.compute(L.A);
     const bool first = stats_.iterations == 0;
     if (first)

@@ -28,7 +28,8 @@ class TraceProbe final : public Probe<D> {
     for (std::size_t k = 0; k < ids.size(); ++k) per_id_[k].resize(cols.size());
     cols_ = cols;
   }
-  void sample(double t, const Particles<D>& p) override {
+  void sample(double t, const ProbeInput<D>& in) override {
+    const Particles<D>& p = in.particles;
     // Particles are re-sorted during a run, so look them up by id each time.
     std::vector<std::int64_t> where(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) where[p.id[i]] = static_cast<std::int64_t>(i);
@@ -81,7 +82,8 @@ class RelativeHeightProbe final : public Probe<D> {
  public:
   RelativeHeightProbe(const ProbeSpec& s, int vertical) : Probe<D>(s), axis_(vertical) {}
   void open(const std::string& dir) override { w_.open(dir + "/" + this->spec_.name + ".csv", {"t", "dh"}); }
-  void sample(double t, const Particles<D>& p) override {
+  void sample(double t, const ProbeInput<D>& in) override {
+    const Particles<D>& p = in.particles;
     double sum[2] = {0, 0};
     std::size_t n[2] = {0, 0};
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -109,7 +111,8 @@ class VelocityHistogramProbe final : public Probe<D> {
  public:
   using Probe<D>::Probe;
   void open(const std::string& dir) override { path_ = dir + "/" + this->spec_.name + ".csv"; }
-  void sample(double t, const Particles<D>& p) override {
+  void sample(double t, const ProbeInput<D>& in) override {
+    const Particles<D>& p = in.particles;
     if (t < this->spec_.from - 1e-15) return;
     if (sum_.empty()) sum_.assign(p.size(), 0.0);
     const std::string& c = this->spec_.component;
@@ -117,7 +120,7 @@ class VelocityHistogramProbe final : public Probe<D> {
     for (std::size_t i = 0; i < p.size(); ++i) sum_[p.id[i]] += axis >= 0 ? p.v[i][axis] : norm(p.v[i]);
     ++samples_;
   }
-  void finish(double, const Particles<D>&) override {
+  void finish(double, const ProbeInput<D>&) override {
     std::ofstream out(path_);
     if (!out) throw RunError(path_ + ": cannot write the probe file");
     out << "bin_lower,bin_upper,fraction\n";

@@ -330,6 +330,13 @@ class Loader {
         bs.type = rf.string("type");
         if (bs.type == "mass_inflow") bs.velocity = rf.number("velocity");
         if (bs.type == "pressure") bs.pressure = rf.number("pressure");
+        if (bs.type == "wall")
+          if (auto wv = rf.numbers_opt("wall_velocity", s.dimensions)) {
+          bs.wall_velocity = to3(*wv);
+          if (bs.wall_velocity[f / 2] != 0)
+            rf.fail("wall_velocity", std::string("must be tangential to the wall: its ") + kAxis[f / 2] +
+                                         " component must be 0");
+        }
         g.boundaries[f] = bs;
         ob.insert_or_assign(kFaces[f], std::move(of));
       }

@@ -145,6 +145,7 @@ std::vector<TableSpec> build() {
       {"type", T::String, "-", "\"wall\"", any, {"mass_inflow", "outflow", "pressure", "wall", "slip"}, "boundary type"},
       {"velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density", "", {"mass_inflow"}},
       {"pressure", T::Number, "Pa", "", positive, {}, "fixed pressure", "", {"pressure"}},
+      {"wall_velocity", T::NumberArray, "m/s", "none", any, {}, "velocity of a sliding wall, tangential to it (default: at rest)", "", {"wall"}},
   }});
   s.push_back({"gas.drive", "A periodic flow held at a given mass flow rate.", {
       {"axis", T::String, "-", "", any, {"x", "y", "z"}, "periodic axis of the flow"},

@@ -1,18 +1,31 @@
 #pragma once
 // A simulation owns small components and runs the paper's procedure step
-// by step. This version has the particle part: step 1 (Eqs. 1-2); the gas
-// (steps 3-9) and the bodies (step 2) plug in beside it.
+// by step: particles (step 1, Eqs. 1-2), void fractions (step 3), the gas
+// (steps 4-9) with its drag on the particles; the bodies (step 2) plug in
+// beside them.
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "ibdem/app/stability.hpp"
+#include "ibdem/coupling/gas_particle_coupling.hpp"
+#include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/dem/dem_solver.hpp"
 #include "ibdem/probes/probe.hpp"
 #include "ibdem/scene/scene.hpp"
 
 namespace ibdem {
+
+// What the gas steps did, summed over the run.
+struct GasRunStats {
+  std::uint64_t steps = 0, unconverged = 0;
+  std::uint64_t simple_iterations = 0, linear_iterations = 0;
+  int max_simple_iterations = 0;
+  double max_residual = 0, max_cfl = 0;
+  double coupling_seconds = 0, gas_seconds = 0;
+};
 
 struct SetupReport {
   std::uint64_t settle_steps = 0;
@@ -30,7 +43,15 @@ class Simulation {
   // Assigns initial height bands (render.bands) from the current positions.
   void assign_bands();
 
+  // One gas step (its whole number of DEM steps, then steps 3-9) or, in
+  // vacuum, one DEM step. Returns the DEM steps taken.
+  int advance();
+
   DemSolver<D>& dem() { return *dem_; }
+  GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
+  GasParticleCoupling<D>* coupling() { return coupling_ ? coupling_.get() : nullptr; }
+  int dem_steps_per_gas_step() const { return sub_; }
+  const GasRunStats& gas_stats() const { return gas_stats_; }
   const Scene& scene() const { return s_; }
   double dem_time_step() const { return dt_; }
   const SetupReport& setup() const { return setup_; }
@@ -39,10 +60,22 @@ class Simulation {
  private:
   const Scene& s_;
   std::mt19937_64 rng_;
+  int threads_ = 1;
   double dt_ = 0;
+  void make_gas();
+
   std::unique_ptr<DemSolver<D>> dem_;
+  std::unique_ptr<GasSolver<D>> gas_;
+  std::unique_ptr<GasParticleCoupling<D>> coupling_;
+  int sub_ = 1;
+  GasRunStats gas_stats_;
   SetupReport setup_;
 };
+
+// The gas grid of a scene (2-D: slab depth = [domain] depth, or the mean
+// particle diameter).
+template <int D>
+GasGrid<D> gas_grid(const Scene& s, double mean_diameter);
 
 // Domain walls of the non-periodic faces.
 std::vector<FlatWall> domain_walls(const Scene& s);

@@ -30,4 +30,15 @@ double resolve_dem_time_step(const Scene& s);
 // `warnings`.
 std::vector<StepLimit> stability_limits(const Scene& s, double dem_dt, std::vector<std::string>& warnings);
 
+// InputError for the first hard limit the scene's steps exceed.
+void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits);
+
+// DEM steps per gas step: [gas] time_step rounded to a whole number of DEM steps.
+int gas_substeps(const Scene& s, double dem_dt);
+
+// The gas's limits (appended to `out`): viscous diffusion, convection,
+// particle drag relaxation.
+void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& min_radius, std::vector<StepLimit>& out,
+                std::vector<std::string>& warnings);
+
 }  // namespace ibdem

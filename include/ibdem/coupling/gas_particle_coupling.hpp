@@ -21,13 +21,14 @@
 
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/gas/stencil.hpp"
 
 namespace ibdem {
 
 template <int D>
 class GasParticleCoupling {
  public:
-  static constexpr int kCorners = 1 << D;
+  static constexpr int kCorners = Stencil<D>::kCorners;
   explicit GasParticleCoupling(const GasGrid<D>& grid, double eps_floor = 0.05);
 
   // Eq. 14: eps_e = 1 - V_p / V_cell per interior cell (storage index
@@ -53,24 +54,11 @@ class GasParticleCoupling {
   double min_raw_void_fraction() const { return min_raw_; }
 
  private:
-  struct Stencil {
-    std::array<std::size_t, kCorners> idx;
-    std::array<double, kCorners> w;
-  };
-  Stencil cell_stencil(const Vec<D>& x) const;
-  Stencil face_stencil(const Vec<D>& x, int a) const;
-  template <class F>
-  static double gather(const Stencil& s, const F& f) {
-    double v = 0;
-    for (int c = 0; c < kCorners; ++c) v += s.w[c] * f[s.idx[c]];
-    return v;
-  }
-
   GasGrid<D> g_;
   double eps_floor_;
   std::vector<double> eps_;
-  std::vector<Stencil> cell_w_;
-  std::vector<std::array<Stencil, D>> face_w_;
+  std::vector<Stencil<D>> cell_w_;
+  std::vector<std::array<Stencil<D>, D>> face_w_;
   std::vector<double> beta_;
   std::vector<Vec<D>> v_dep_, drag_;
   std::size_t floored_ = 0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ibdem/dem/particles.hpp"
+#include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/scene/scene.hpp"
 
 namespace ibdem {
@@ -31,6 +32,13 @@ class SeriesWriter {
   std::size_t rows_ = 0;
 };
 
+// What a probe may look at.
+template <int D>
+struct ProbeInput {
+  const Particles<D>& particles;
+  const GasSolver<D>* gas = nullptr;  // null in vacuum
+};
+
 template <int D>
 class Probe {
  public:
@@ -39,8 +47,8 @@ class Probe {
   const ProbeSpec& spec() const { return spec_; }
   // Opens probes/<name>.csv in `dir`.
   virtual void open(const std::string& dir) = 0;
-  virtual void sample(double t, const Particles<D>& p) = 0;
-  virtual void finish(double t, const Particles<D>& p) {}
+  virtual void sample(double t, const ProbeInput<D>& in) = 0;
+  virtual void finish(double t, const ProbeInput<D>& in) {}
   virtual Summary summary() const = 0;
   virtual void flush() {}
 
@@ -52,5 +60,9 @@ class Probe {
 // probe whose inputs do not exist (an unknown particle id, say).
 template <int D>
 std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std::size_t n_particles);
+
+// The probes that measure the gas (gas_point, pressure_drop, gas_mass).
+template <int D>
+std::vector<std::unique_ptr<Probe<D>>> make_gas_probes(const Scene& s, const GasSolver<D>& gas);
 
 }  // namespace ibdem

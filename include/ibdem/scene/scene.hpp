@@ -47,6 +47,7 @@ struct DemSpec {
 struct GasBoundarySpec {
   std::string type = "wall";
   double velocity = 0, pressure = 0;
+  Vec3d wall_velocity{};  // "wall": the wall slides at this velocity
 };
 
 struct GasSpec {
