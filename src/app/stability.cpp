@@ -12,6 +12,14 @@
 
 namespace ibdem {
 
+namespace {
+std::string num(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+}  // namespace
+
 std::vector<double> species_min_radius(const Scene& s) {
   std::vector<double> r;
   for (const auto& sp : s.species) {
@@ -89,7 +97,7 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     std::ostringstream d;
     d << "Hertz contact time / 20 of " << what << " at " << v << " m/s (t_c = " << tc << " s)";
     StepLimit l{"dem_hertz_" + ma.name + "_" + mb.name + (rb > 0 ? "" : "_wall"), tc / 20.0, dt, false, d.str()};
-    if (l.violated()) warnings.push_back("time step " + std::to_string(dt) + " s gives fewer than 20 steps per " + what + " contact");
+    if (l.violated()) warnings.push_back("time step " + num(dt) + " s gives fewer than 20 steps per " + what + " contact");
     out.push_back(l);
   };
   for (std::size_t a = 0; a < s.species.size(); ++a) {
@@ -149,8 +157,8 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
     d << "convective CFL 1 at the expected interstitial speed " << u
       << " m/s (boundary velocity / 0.4); the run also stops if any cell exceeds CFL 1";
     StepLimit l{"gas_convection", u > 0 ? h_min / u : 1e300, dt, false, d.str()};
-    if (l.violated()) warnings.push_back("gas time step " + std::to_string(dt) + " s is above the convective limit " +
-                                         std::to_string(l.limit) + " s at the expected gas speed");
+    if (l.violated()) warnings.push_back("gas time step " + num(dt) + " s is above the convective limit " +
+                                         num(l.limit) + " s at the expected gas speed");
     out.push_back(l);
   }
   // Particle drag relaxation m / beta: the drag is held over a gas step, so

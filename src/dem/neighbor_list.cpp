@@ -28,6 +28,9 @@ void NeighborList<D>::configure(const Box& box, double max_radius, double skin, 
   }
   for (int k = 0; k < D; ++k) {
     nc_[k] = std::max(1, static_cast<int>(std::floor(box.length(k) / cell)));
+    // A periodic axis needs three cells for the minimum image; keep them
+    // whenever the cut-off allows, however sparse the box.
+    if (box.periodic[k]) nc_[k] = std::max(nc_[k], std::min(3, static_cast<int>(std::floor(box.length(k) / cell_))));
     if (box.periodic[k] && nc_[k] < 3)
       throw InputError(std::string("[domain] periodic axis ") + "xyz"[k] + " is " + std::to_string(box.length(k)) +
                        " m long, less than three particle diameters plus skin (" + std::to_string(3 * cell_) +

@@ -95,3 +95,31 @@ TEST_CASE("transient Couette flow converges at second order", "[gas][verificatio
   for (std::size_t k = 1; k < errs.size(); ++k) std::printf("  order %.3f\n", order(errs[k - 1], errs[k]));
   CHECK(order(errs[errs.size() - 2], errs.back()) >= 1.8);
 }
+
+// [gas.drive]: a periodic channel held at a mean superficial velocity U.
+// Steady plane Poiseuille flow with mean velocity U needs the pressure
+// gradient dp/dx = -12 mu U / H^2; the drive must find it (1 %: the
+// O(h^2) wall error at ny = 32 is 0.1 %, the rest is the approach to
+// steady state) and hold the mean flux at rho_0 U.
+TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][verification]") {
+  const int ny = 32;
+  auto b = channel(ny);
+  const double U = 0.02, h = H / ny;
+  b.s.drive_axis = 0;
+  b.s.drive_velocity = U;
+  auto g0 = b.make();
+  const double rho = g0.initial_density(), nu = mu / rho;
+  b.s.dt = 0.2 * h * h / nu;
+  auto g = b.make();
+  const int steps = static_cast<int>(12 * H * H / (M_PI * M_PI * nu) / b.s.dt) + 1;
+  for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+  const auto& gr = g.grid();
+  double mean = 0;
+  for (std::size_t c : g.interior_cells()) mean += g.mass_flux(0)[c];
+  mean /= static_cast<double>(gr.cells);
+  const double expected = -12 * mu * U / (H * H);
+  std::printf("drive: dp/dx %.5f Pa/m (exact %.5f), mean mass flux %.6e (target %.6e)\n", g.drive_gradient(), expected,
+              mean, rho * U);
+  CHECK(g.drive_gradient() == Approx(expected).epsilon(0.01));
+  CHECK(mean == Approx(rho * U).epsilon(1e-6));
+}
