@@ -1,6 +1,9 @@
 #include "ibdem/io/vtk_output.hpp"
 
+#include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkXMLImageDataWriter.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -76,14 +79,66 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
                           static_cast<vtkDataArray*>(band), static_cast<vtkDataArray*>(id)})
     grid->GetPointData()->AddArray(a);
   char name[64];
-  std::snprintf(name, sizeof name, "frames/particles_%06zu.vtu", entries_.size());
+  std::snprintf(name, sizeof name, "frames/particles_%06zu.vtu", particle_frames_);
   vtkNew<vtkXMLUnstructuredGridWriter> wr;
   wr->SetFileName((fs::path(dir_) / name).c_str());
   wr->SetInputData(grid);
   wr->SetDataModeToAppended();
   wr->SetCompressorTypeToZLib();
   if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
-  entries_.emplace_back(t, name);
+  entries_.push_back({t, "particles", 0, name});
+  ++particle_frames_;
+  write_pvd();
+}
+
+template <int D>
+void FrameSeries::write_gas(double t, const GasSolver<D>& gas) {
+  const auto& g = gas.grid();
+  vtkNew<vtkImageData> img;
+  int dims[3] = {1, 1, 1};
+  double spacing[3] = {1, 1, g.depth}, origin[3] = {0, 0, 0};
+  for (int a = 0; a < D; ++a) {
+    dims[a] = g.n[a] + 1;
+    spacing[a] = g.h[a];
+    origin[a] = g.lower[a];
+  }
+  img->SetDimensions(dims);
+  img->SetSpacing(spacing);
+  img->SetOrigin(origin);
+  const auto cells = gas.interior_cells();  // storage order = VTK's x-fastest order
+  const vtkIdType n = static_cast<vtkIdType>(cells.size());
+  auto scalar = [&](const char* name, const std::vector<double>* f) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(n);
+    for (vtkIdType k = 0; k < n; ++k) a->SetValue(k, f ? (*f)[cells[k]] : 0.0);
+    img->GetCellData()->AddArray(a);
+  };
+  scalar("void_fraction", &gas.void_fraction());
+  scalar("alpha", nullptr);  // no immersed bodies yet
+  scalar("pressure", &gas.pressure());
+  scalar("density", &gas.density());
+  vtkNew<vtkDoubleArray> vel;
+  vel->SetName("velocity");
+  vel->SetNumberOfComponents(3);
+  vel->SetNumberOfTuples(n);
+  for (vtkIdType k = 0; k < n; ++k) {
+    double u[3] = {0, 0, 0};
+    for (int a = 0; a < D; ++a)
+      u[a] = 0.5 * (gas.velocity(a)[cells[k]] + gas.velocity(a)[cells[k] + g.stride[a]]);
+    vel->SetTuple(k, u);
+  }
+  img->GetCellData()->AddArray(vel);
+  char name[64];
+  std::snprintf(name, sizeof name, "frames/gas_%06zu.vti", gas_frames_);
+  vtkNew<vtkXMLImageDataWriter> wr;
+  wr->SetFileName((fs::path(dir_) / name).c_str());
+  wr->SetInputData(img);
+  wr->SetDataModeToAppended();
+  wr->SetCompressorTypeToZLib();
+  if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
+  entries_.push_back({t, "gas", 1, name});
+  ++gas_frames_;
   write_pvd();
 }
 
@@ -94,8 +149,9 @@ void FrameSeries::write_pvd() const {
     o.precision(12);
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
          "  <Collection>\n";
-    for (const auto& [t, f] : entries_)
-      o << "    <DataSet timestep=\"" << t << "\" group=\"particles\" part=\"0\" file=\"" << f << "\"/>\n";
+    for (const auto& e : entries_)
+      o << "    <DataSet timestep=\"" << e.t << "\" group=\"" << e.group << "\" part=\"" << e.part << "\" file=\""
+        << e.file << "\"/>\n";
     o << "  </Collection>\n</VTKFile>\n";
     if (!o) throw RunError(tmp.string() + ": cannot write the series");
   }
@@ -104,5 +160,7 @@ void FrameSeries::write_pvd() const {
 
 template void FrameSeries::write_particles<2>(double, const Particles<2>&);
 template void FrameSeries::write_particles<3>(double, const Particles<3>&);
+template void FrameSeries::write_gas<2>(double, const GasSolver<2>&);
+template void FrameSeries::write_gas<3>(double, const GasSolver<3>&);
 
 }  // namespace ibdem

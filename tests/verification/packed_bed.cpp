@@ -56,34 +56,36 @@ double layer_mean(const GasSolver<3>& g, const std::vector<double>& f, int j) {
 }  // namespace
 
 TEST_CASE("pressure gradient through a packed bed", "[gas][coupling][verification]") {
- for (double U : {0.05, 0.15}) {  // 0.1 and 0.3 U_mf (Wen & Yu: 0.54 m/s for 1 mm glass)
-  Scene s = bed_scene(U, 0.01);
-  Simulation<3> sim(s, 2);
-  double top0 = 0;
-  for (const auto& x : sim.dem().particles().x) top0 = std::max(top0, x[1]);
-  const auto steps = static_cast<std::uint64_t>(s.end_time / sim.dem_time_step());
-  std::uint64_t done = 0;
-  while (done < steps) done += static_cast<std::uint64_t>(sim.advance());
-  const auto& g = *sim.gas();
-  // Bed top: the highest particle.
-  double top = 0;
-  for (const auto& x : sim.dem().particles().x) top = std::max(top, x[1]);
-  // Layers 1 and 3 (centres at 3 and 7 mm) lie inside a bed of ~9 mm.
-  REQUIRE(top > 8e-3);
-  const double dpdl = (layer_mean(g, g.pressure(), 1) - layer_mean(g, g.pressure(), 3)) / (2 * h);
-  const double eps = (0.5 * layer_mean(g, g.void_fraction(), 1) + layer_mean(g, g.void_fraction(), 2) +
-                      0.5 * layer_mean(g, g.void_fraction(), 3)) / 2;
-  const double rho = g.initial_density();
-  const double slip = U / eps;
-  const double beta = drag::DiFelice::beta(rho, mu, d, eps, slip);
-  const double n = 6 * (1 - eps) / (M_PI * d * d * d);
-  const double di_felice = n * beta * slip / eps;
-  const double ergun = 150 * mu * U * (1 - eps) * (1 - eps) / (eps * eps * eps * d * d) +
-                       1.75 * rho * U * U * (1 - eps) / (eps * eps * eps * d);
-  std::printf("packed bed at U = %.2f m/s: top %.2f -> %.2f mm, eps %.4f, dP/L %.1f Pa/m; Di Felice closed form %.1f "
-              "(ratio %.3f), Ergun %.1f (ratio %.3f)\n",
-              U, top0 * 1e3, top * 1e3, eps, dpdl, di_felice, dpdl / di_felice, ergun, dpdl / ergun);
-  CHECK(std::abs(top - top0) < 0.25 * d);  // the bed stays packed
-  CHECK(dpdl == Approx(di_felice).epsilon(0.03));
- }
+  for (double U : {0.05, 0.15}) {  // 0.1 and 0.3 U_mf (Wen & Yu: 0.54 m/s for 1 mm glass)
+    Scene s = bed_scene(U, 0.01);
+    Simulation<3> sim(s, 2);
+    double top0 = 0;
+    for (const auto& x : sim.dem().particles().x) top0 = std::max(top0, x[1]);
+    const auto steps = static_cast<std::uint64_t>(s.end_time / sim.dem_time_step());
+    std::uint64_t done = 0;
+    while (done < steps) done += static_cast<std::uint64_t>(sim.advance());
+    const auto& g = *sim.gas();
+    // Bed top: the highest particle.
+    double top = 0;
+    for (const auto& x : sim.dem().particles().x) top = std::max(top, x[1]);
+    // Layers 1 and 3 (centres at 3 and 7 mm) lie inside a bed of ~9 mm.
+    REQUIRE(top > 8e-3);
+    const double dpdl = (layer_mean(g, g.pressure(), 1) - layer_mean(g, g.pressure(), 3)) / (2 * h);
+    const double eps = (0.5 * layer_mean(g, g.void_fraction(), 1) + layer_mean(g, g.void_fraction(), 2) +
+                        0.5 * layer_mean(g, g.void_fraction(), 3)) /
+                       2;
+    const double rho = g.initial_density();
+    const double slip = U / eps;
+    const double beta = drag::DiFelice::beta(rho, mu, d, eps, slip);
+    const double n = 6 * (1 - eps) / (M_PI * d * d * d);
+    const double di_felice = n * beta * slip / eps;
+    const double ergun = 150 * mu * U * (1 - eps) * (1 - eps) / (eps * eps * eps * d * d) +
+                         1.75 * rho * U * U * (1 - eps) / (eps * eps * eps * d);
+    std::printf(
+        "packed bed at U = %.2f m/s: top %.2f -> %.2f mm, eps %.4f, dP/L %.1f Pa/m; Di Felice closed form %.1f "
+        "(ratio %.3f), Ergun %.1f (ratio %.3f)\n",
+        U, top0 * 1e3, top * 1e3, eps, dpdl, di_felice, dpdl / di_felice, ergun, dpdl / ergun);
+    CHECK(std::abs(top - top0) < 0.25 * d);  // the bed stays packed
+    CHECK(dpdl == Approx(di_felice).epsilon(0.03));
+  }
 }

@@ -1,13 +1,15 @@
 #pragma once
-// Output for ParaView: particles as VTK XML unstructured grids (.vtu,
-// binary appended, zlib-compressed) in frames/, listed with their times in
-// series.pvd. The .pvd is rewritten after every frame, so a run that
-// stops early still leaves a readable series.
+// Output for ParaView: particles as VTK XML unstructured grids (.vtu) and
+// the gas as image data (.vti, cell data), binary appended and
+// zlib-compressed, in frames/, listed with their times in series.pvd
+// (particles part 0, gas part 1). The .pvd is rewritten after every frame,
+// so a run that stops early still leaves a readable series.
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ibdem/dem/particles.hpp"
+#include "ibdem/gas/gas_solver.hpp"
 
 namespace ibdem {
 
@@ -17,12 +19,23 @@ class FrameSeries {
   // Writes frames/particles_<k>.vtu and updates series.pvd.
   template <int D>
   void write_particles(double t, const Particles<D>& p);
-  std::size_t frames() const { return entries_.size(); }
+  // Writes frames/gas_<k>.vti: void_fraction, alpha, pressure, density and
+  // velocity (face values averaged to the cell centre) per cell.
+  template <int D>
+  void write_gas(double t, const GasSolver<D>& gas);
+  std::size_t frames() const { return particle_frames_; }
 
  private:
+  struct Entry {
+    double t;
+    std::string group;
+    int part;
+    std::string file;
+  };
   void write_pvd() const;
   std::string dir_;
-  std::vector<std::pair<double, std::string>> entries_;
+  std::vector<Entry> entries_;
+  std::size_t particle_frames_ = 0, gas_frames_ = 0;
 };
 
 }  // namespace ibdem
