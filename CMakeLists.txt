@@ -63,6 +63,8 @@ add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE ibdem_app)
 vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
+add_subdirectory(bench)
+
 if(IBDEM_TESTS)
   enable_testing()
   add_subdirectory(tests)
