@@ -88,6 +88,7 @@ void Simulation<D>::make_gas() {
   for (int f = 0; f < 2 * D; ++f) {
     bc[f].type = gas_face_type(gs.boundaries[f].type);
     bc[f].velocity = gs.boundaries[f].velocity;
+    bc[f].ramp_time = gs.boundaries[f].ramp_time;
     bc[f].pressure = gs.boundaries[f].pressure;
     for (int a = 0; a < 3; ++a) bc[f].wall_velocity[a] = gs.boundaries[f].wall_velocity[a];
   }

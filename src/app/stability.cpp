@@ -138,6 +138,14 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
     inv_h2 += 1 / (h * h);
     h_min = std::min(h_min, h);
   }
+  // Cells smaller than the particles make Eq. 14's void fraction
+  // meaningless (it can go negative where particles crowd).
+  double d_max = 0;
+  for (const auto& sp : s.species)
+    d_max = std::max(d_max, sp.file.empty() ? sp.diameter_mean + 3 * sp.diameter_std : 0.0);
+  if (d_max > h_min)
+    warnings.push_back("[gas] cells: the smallest cell size " + num(h_min) + " m is below the largest particle diameter " +
+                       num(d_max) + " m; the void fractions of Eq. 14 need cells larger than the particles");
   // Explicit viscous term (forward Euler, central differences): the
   // normal stress diffuses with (4/3 mu + mu_b) / rho.
   {

@@ -99,6 +99,7 @@ void GasSolver<D>::initialize(const std::vector<double>& eps_e) {
   pstar_ = p_;
   finish_step(false);
   steps_ = 0;
+  initialized_ = true;
 }
 
 template <int D>
@@ -206,11 +207,14 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
       const GasBoundary& bc = bc_[2 * a + side];
       const int face = side == 0 ? 0 : n;
       const double inward = side == 0 ? 1.0 : -1.0;
+      // At the end of the step being computed; initialize() sees t = 0.
+      const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;
+      const double ramp = bc.ramp_time > 0 ? std::min(1.0, t / bc.ramp_time) : 1.0;
       detail::for_each_in_plane(g_, a, face, [&](std::size_t idx) {
         switch (bc.type) {
           case GasFace::Wall:
           case GasFace::Slip: G[a][idx] = 0; break;
-          case GasFace::MassInflow: G[a][idx] = inward * rho0_ * bc.velocity; break;
+          case GasFace::MassInflow: G[a][idx] = inward * rho0_ * bc.velocity * ramp; break;
           case GasFace::Outflow: G[a][idx] = G[a][idx + (side == 0 ? sa : -sa)]; break;
           default: break;  // Pressure: solved
         }

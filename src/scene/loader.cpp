@@ -328,7 +328,10 @@ class Loader {
         TableReader rf(*face, schema::table("gas.boundaries.*"), file_, std::string("[gas.boundaries] ") + kFaces[f], of, type);
         GasBoundarySpec bs;
         bs.type = rf.string("type");
-        if (bs.type == "mass_inflow") bs.velocity = rf.number("velocity");
+        if (bs.type == "mass_inflow") {
+          bs.velocity = rf.number("velocity");
+          bs.ramp_time = rf.number("ramp_time");
+        }
         if (bs.type == "pressure") bs.pressure = rf.number("pressure");
         if (bs.type == "wall")
           if (auto wv = rf.numbers_opt("wall_velocity", s.dimensions)) {

@@ -144,6 +144,7 @@ std::vector<TableSpec> build() {
   s.push_back({"gas.boundaries.*", "One face of the gas domain.", {
       {"type", T::String, "-", "\"wall\"", any, {"mass_inflow", "outflow", "pressure", "wall", "slip"}, "boundary type"},
       {"velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density", "", {"mass_inflow"}},
+      {"ramp_time", T::Number, "s", "0.0", non_negative, {}, "the velocity rises linearly from 0 over this time (0: at once)", "", {"mass_inflow"}},
       {"pressure", T::Number, "Pa", "", positive, {}, "fixed pressure", "", {"pressure"}},
       {"wall_velocity", T::NumberArray, "m/s", "none", any, {}, "velocity of a sliding wall, tangential to it (default: at rest)", "", {"wall"}},
   }});

@@ -148,6 +148,7 @@ class GasSolver {
   std::vector<std::size_t> cells_;
   std::vector<int> ordinal_;  // storage index -> unknown number (periodic images too), -1 outside
   double drive_dpdx_ = 0;
+  bool initialized_ = false;
   std::uint64_t steps_ = 0;
   GasStepStats stats_;
   GasTimings tm_;

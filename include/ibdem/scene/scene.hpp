@@ -46,7 +46,7 @@ struct DemSpec {
 
 struct GasBoundarySpec {
   std::string type = "wall";
-  double velocity = 0, pressure = 0;
+  double velocity = 0, pressure = 0, ramp_time = 0;
   Vec3d wall_velocity{};  // "wall": the wall slides at this velocity
 };
 
