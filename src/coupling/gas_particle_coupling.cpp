@@ -50,7 +50,7 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& g
   beta_.resize(n);
   v_dep_.resize(n);
   const double mu = gas.settings().viscosity;
-  const auto& eps = gas.void_fraction();  // eps = eps_e without bodies (Eq. 20)
+  const auto& eps = eps_;  // this step's eps = eps_e without bodies (Eq. 20)
   const auto& rho = gas.density();
 #pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
   for (std::size_t i = 0; i < n; ++i) {
