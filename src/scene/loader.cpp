@@ -302,6 +302,8 @@ class Loader {
       r.fail("cells", "needs " + std::to_string(s.dimensions) + " cell counts, one per axis");
     for (auto c : cells) {
       if (c < 1 || c > 100000) r.fail("cells", "each cell count must be in [1, 100000]");
+      if (c < 2 && !s.periodic[g.cells.size()])
+        r.fail("cells", std::string("axis ") + kAxis[g.cells.size()] + " has walls: it needs at least 2 cells");
       g.cells.push_back(static_cast<int>(c));
     }
     g.pressure = r.number("pressure");

@@ -150,6 +150,26 @@ TEST_CASE("a time step above the Rayleigh step is refused with the limit", "[uni
   expect_error("dt_too_large_run", kBase + "\n[dem]\ntime_step = 1e-6\n", {"Rayleigh"}, "run");
 }
 
+TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
+  const std::string gas = kBase + "\n[gas]\ncells = [4, 4]\n";
+  // gas time step above the viscous-diffusion limit of 0.5 mm cells (about 6e-3 s)
+  expect_error("gas_dt_viscous", gas + "time_step = 0.1\n", {"[gas] time_step", "gas_viscous_diffusion", "lower it below"},
+               "run");
+  expect_error("gas_dt_check", gas + "time_step = 0.1\n", {"gas_viscous_diffusion", "REFUSED"});
+  expect_error("gas_cells_count", kBase + "\n[gas]\ncells = [4, 4, 4]\n", {"[gas]", "cells", "2 cell counts"});
+  expect_error("gas_cells_one", kBase + "\n[gas]\ncells = [1, 4]\n", {"cells", "at least 2 cells"}, "run");
+  expect_error("gas_wall_normal",
+               gas + "[gas.boundaries]\ny_upper = { type = \"wall\", wall_velocity = [0.0, 0.1] }\n",
+               {"wall_velocity", "tangential"});
+  expect_error("gas_periodic_face", replace(gas, "wall_material", "periodic = [\"x\"]\nwall_material") +
+                                        "[gas.boundaries]\nx_lower = { type = \"outflow\" }\n",
+               {"x_lower", "periodic"});
+  expect_error("gas_inflow_key", gas + "[gas.boundaries]\ny_lower = { type = \"outflow\", velocity = 0.1 }\n",
+               {"velocity"});
+  expect_error("gas_probe_outside", gas + "[[probes]]\nname = \"p\"\ntype = \"gas_point\"\npoint = [0.5, 0.001]\n",
+               {"point", "outside the domain"}, "run");
+}
+
 TEST_CASE("invalid TOML and missing required keys", "[unit][scene]") {
   expect_error("bad_toml", replace(kBase, "end_time = 1e-5", "end_time = = 1e-5"), {":4:", "not valid TOML"});
   expect_error("missing_key", replace(kBase, "end_time = 1e-5\n", ""), {"[scene]", "missing required key 'end_time'"});
