@@ -119,6 +119,12 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   };
   sample(0.0, true);
   // VTK frames for ParaView, every [output] interval (0 = none).
+  // gas_steps.csv: the SIMPLE loop of every gas step.
+  std::ofstream gas_log;
+  if (gas) {
+    gas_log.open(fs::path(res.out_dir) / "gas_steps.csv");
+    gas_log << "t,simple_iterations,residual,linear_iterations,cfl\n" << std::setprecision(8);
+  }
   std::optional<FrameSeries> frames;
   double next_frame = 0, output_seconds = 0;
   auto write_frame = [&](double t) {
@@ -146,6 +152,11 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       }
       step += static_cast<std::uint64_t>(sim.advance());  // the paper's procedure, steps 1-9
       const double t = step * dt;
+      if (gas) {
+        const GasStepStats& gs = gas->last();
+        gas_log << t << "," << gs.iterations << "," << gs.residual << "," << gs.linear_iterations << ","
+                << gs.max_cfl << "\n";
+      }
       sample(t, false);
       if (frames && t >= next_frame - 1e-6 * dt) write_frame(t);
       progress.update(t, step, dem.particles().size());

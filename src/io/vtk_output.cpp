@@ -4,6 +4,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkXMLImageDataWriter.h>
+#include <vtkXMLWriter.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -78,17 +79,9 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
                           static_cast<vtkDataArray*>(omega), static_cast<vtkDataArray*>(mat),
                           static_cast<vtkDataArray*>(band), static_cast<vtkDataArray*>(id)})
     grid->GetPointData()->AddArray(a);
-  char name[64];
-  std::snprintf(name, sizeof name, "frames/particles_%06zu.vtu", particle_frames_);
   vtkNew<vtkXMLUnstructuredGridWriter> wr;
-  wr->SetFileName((fs::path(dir_) / name).c_str());
   wr->SetInputData(grid);
-  wr->SetDataModeToAppended();
-  wr->SetCompressorTypeToZLib();
-  if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
-  entries_.push_back({t, "particles", 0, name});
-  ++particle_frames_;
-  write_pvd();
+  add_frame(wr, t, "particles", 0, particle_frames_++);
 }
 
 template <int D>
@@ -129,16 +122,19 @@ void FrameSeries::write_gas(double t, const GasSolver<D>& gas) {
     vel->SetTuple(k, u);
   }
   img->GetCellData()->AddArray(vel);
-  char name[64];
-  std::snprintf(name, sizeof name, "frames/gas_%06zu.vti", gas_frames_);
   vtkNew<vtkXMLImageDataWriter> wr;
-  wr->SetFileName((fs::path(dir_) / name).c_str());
   wr->SetInputData(img);
+  add_frame(wr, t, "gas", 1, gas_frames_++);
+}
+
+void FrameSeries::add_frame(vtkXMLWriter* wr, double t, const std::string& group, int part, std::size_t k) {
+  char name[96];
+  std::snprintf(name, sizeof name, "frames/%s_%06zu.%s", group.c_str(), k, wr->GetDefaultFileExtension());
+  wr->SetFileName((fs::path(dir_) / name).c_str());
   wr->SetDataModeToAppended();
   wr->SetCompressorTypeToZLib();
   if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
-  entries_.push_back({t, "gas", 1, name});
-  ++gas_frames_;
+  entries_.push_back({t, group, part, name});
   write_pvd();
 }
 

@@ -48,6 +48,15 @@ void move(Particles<D>& p, const std::vector<Vec<D>>& x0, double t, double r, do
   }
 }
 
+// One coupled gas step with the particles where they are now.
+template <int D>
+void coupled_step(const Particles<D>& p, GasParticleCoupling<D>& cpl, GasSolver<D>& gas, std::vector<Vec<D>>& f) {
+  const auto& eps = cpl.void_fraction(p);
+  cpl.deposit_drag(p, gas);
+  gas.step(eps);
+  cpl.particle_forces(p, gas, f);
+}
+
 template <int D>
 void exchange_case(std::array<int, D> n, std::size_t count, bool periodic_x) {
   auto b = closed_box<D>(n, 0.004);
@@ -66,10 +75,7 @@ void exchange_case(std::array<int, D> n, std::size_t count, bool periodic_x) {
   double worst = 0;
   for (int k = 1; k <= 50; ++k) {
     move(p, x0, k * b.s.dt, 3e-4, 400.0);
-    const auto& eps = cpl.void_fraction(p);
-    cpl.deposit_drag(p, gas);
-    gas.step(eps);
-    cpl.particle_forces(p, gas, f);
+    coupled_step(p, cpl, gas, f);
     const auto F = cpl.gas_drag_field(gas);
     for (int a = 0; a < D; ++a) {
       double on_particles = 0, on_gas = 0, scale = 0;
@@ -111,10 +117,7 @@ TEST_CASE("a closed box of gas with moving particles keeps its mass", "[gas][cou
   double worst = 0, umax = 0;
   for (int k = 1; k <= 10000; ++k) {
     move(p, x0, k * b.s.dt, 3e-4, 200.0);
-    const auto& eps = cpl.void_fraction(p);
-    cpl.deposit_drag(p, gas);
-    gas.step(eps);
-    cpl.particle_forces(p, gas, f);
+    coupled_step(p, cpl, gas, f);
     worst = std::max(worst, std::abs(gas.total_mass() - m0) / m0);
   }
   for (int a = 0; a < 2; ++a)

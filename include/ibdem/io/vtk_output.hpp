@@ -11,6 +11,8 @@
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
 
+class vtkXMLWriter;
+
 namespace ibdem {
 
 class FrameSeries {
@@ -32,6 +34,8 @@ class FrameSeries {
     int part;
     std::string file;
   };
+  // Writes frame k of `group` with the writer (its input set) and lists it.
+  void add_frame(vtkXMLWriter* wr, double t, const std::string& group, int part, std::size_t k);
   void write_pvd() const;
   std::string dir_;
   std::vector<Entry> entries_;
