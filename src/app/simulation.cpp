@@ -164,6 +164,7 @@ void Simulation<D>::settle() {
   for (auto& v : p.v) v = Vec<D>::zero();
   for (auto& w : p.w) w = spin_zero<D>();
   dem_->compute_forces();
+  dem_->reset_timings();  // the run's timings start at t = 0; settling is "setup"
   setup_.settle_steps = n;
   setup_.settle_time = n * dt_;
   setup_.settle_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -43,6 +43,7 @@ class DemSolver {
   double time_step() const { return s_.dt; }
   void set_gravity(const Vec<D>& g) { g_ = g; }
   const DemTimings& timings() const { return tm_; }
+  void reset_timings() { tm_ = {}; }
   std::uint64_t steps() const { return steps_; }
   int neighbor_builds() const { return nl_.builds(); }
   std::size_t listed_pairs() const { return nl_.pair_count(); }
