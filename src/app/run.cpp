@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -98,10 +99,12 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
   std::vector<double> next_sample(probes.size(), 0.0);
 
-  // DEM steps to end_time, rounded up to whole gas steps.
+  // DEM steps to end_time; with gas, the nearest whole number of gas steps.
   const std::uint64_t sub = static_cast<std::uint64_t>(sim.dem_steps_per_gas_step());
   std::uint64_t n_steps = static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
-  n_steps = (n_steps + sub - 1) / sub * sub;
+  if (sub > 1) n_steps = std::max<std::uint64_t>(1, std::llround(end_time / (dt * sub))) * sub;
+  // Samples and frames are due at the step nearest their time.
+  const double half_step = 0.5 * dt * static_cast<double>(sub);
   const double setup_wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   Progress progress(end_time, o.quiet);
   double probe_seconds = 0;
@@ -109,7 +112,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     const auto t0 = Clock::now();
     for (std::size_t k = 0; k < probes.size(); ++k) {
       const double iv = probes[k]->spec().interval;
-      if (force || iv == 0 || t >= next_sample[k] - 1e-6 * dt) {
+      if (force || iv == 0 || t >= next_sample[k] - half_step) {
         probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas});
         next_sample[k] += iv;
         while (iv > 0 && next_sample[k] <= t) next_sample[k] += iv;
@@ -158,7 +161,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                 << gs.max_cfl << "\n";
       }
       sample(t, false);
-      if (frames && t >= next_frame - 1e-6 * dt) write_frame(t);
+      if (frames && t >= next_frame - half_step) write_frame(t);
       progress.update(t, step, dem.particles().size());
     }
   } catch (const RunError& e) {

@@ -68,3 +68,19 @@ TEST_CASE("a closed box of gas at rest stays at rest", "[gas][unit]") {
   CHECK(umax < 1e-12);
   CHECK(g.total_mass() == Approx(m0).epsilon(1e-14));
 }
+
+TEST_CASE("slip walls carry no shear: a body force accelerates a plug", "[gas][unit]") {
+  test::GasBox<2> b;
+  b.n = {4, 8};
+  b.lo = {0, 0};
+  b.hi = {0.004, 0.008};
+  b.periodic = {true, false};
+  b.bc[2].type = b.bc[3].type = GasFace::Slip;
+  b.s.gravity = {0.5, 0, 0};  // along the channel
+  b.s.dt = 1e-4;
+  auto g = b.make();
+  for (int k = 0; k < 100; ++k) g.step(g.void_fraction());
+  // u = g t everywhere (no wall friction); with no-slip walls it would lag near them.
+  const auto& gr = g.grid();
+  for (int j = 0; j < gr.n[1]; ++j) CHECK(g.velocity(0)[gr.index({1, j})] == Approx(0.5 * 100 * 1e-4).epsilon(1e-9));
+}

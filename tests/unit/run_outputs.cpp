@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -173,4 +175,99 @@ TEST_CASE("SIGTERM stops a run with exit code 130 and status interrupted", "[uni
   CHECK(WEXITSTATUS(status) == 130);
   const std::string r = slurp("run_outputs/long/report.json");
   CHECK(r.find("\"status\": \"interrupted\"") != std::string::npos);
+}
+
+TEST_CASE("a scene with gas: report fields, gas probes, gas_steps.csv, gas frames", "[unit][run][gas]") {
+  fs::create_directories("run_outputs");
+  std::ofstream("run_outputs/gas.toml") << R"([scene]
+name = "gas"
+dimensions = 2
+end_time = 1e-3
+
+[domain]
+lower = [0.0, 0.0]
+upper = [0.002, 0.002]
+gravity = [0.0, -9.81]
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 50
+diameter = 100e-6
+velocity = [0.0, -0.2]
+
+[gas]
+cells = [6, 6]
+time_step = 5e-5
+
+[output]
+interval = 5e-4
+
+[[probes]]
+name = "point"
+type = "gas_point"
+point = [0.001, 0.0005]
+interval = 1e-4
+
+[[probes]]
+name = "dp"
+type = "pressure_drop"
+axis = "y"
+from = 0.0002
+to = 0.0018
+interval = 1e-4
+
+[[probes]]
+name = "mass"
+type = "gas_mass"
+interval = 1e-4
+)";
+  const std::string cmd = std::string(IBDEM_BINARY) +
+                          " run run_outputs/gas.toml --out run_outputs/gas --quiet > run_outputs/gas_log.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string r = slurp("run_outputs/gas/report.json");
+  CHECK(r.find("\"gas_steps\": 20") != std::string::npos);  // 1 ms / 5e-5 s
+  CHECK(r.find("\"cells\": 36") != std::string::npos);
+  CHECK(r.find("\"gas_time_step\": null") == std::string::npos);
+  CHECK(r.find("\"gas_mass_drift\": null") == std::string::npos);  // closed box: a number
+  for (const char* key : {"\"gas\":", "\"coupling\":", "\"gas_phases\":", "\"simple_iterations_mean\":",
+                          "\"gas_viscous_diffusion\"", "\"gas_drag_relaxation_glass\"", "\"mass_final\":",
+                          "\"p_final\":", "\"dp_mean\":", "\"mass_final\":"})
+    CHECK(r.find(key) != std::string::npos);
+  CHECK(r.find("\"ibm\":") == std::string::npos);  // no bodies: no IBM
+  // The drift itself: a closed box keeps its gas.
+  const auto at = r.find("\"gas_mass_drift\": ") + std::strlen("\"gas_mass_drift\": ");
+  CHECK(std::abs(std::stod(r.substr(at))) < 1e-12);
+
+  std::ifstream point("run_outputs/gas/probes/point.csv");
+  std::string line;
+  std::getline(point, line);
+  CHECK(line == "t,p,rho,ux,uy,void_fraction");
+  int rows = 0;
+  while (std::getline(point, line)) ++rows;
+  CHECK(rows == 11);
+  std::ifstream dp("run_outputs/gas/probes/dp.csv");
+  std::getline(dp, line);
+  CHECK(line == "t,dp");
+  std::getline(dp, line);
+  // At rest, hydrostatic: dp = rho g (to - from) ~ 1.2 * 9.81 * 1.6e-3 = 0.0188 Pa.
+  CHECK(std::stod(line.substr(line.find(',') + 1)) == Approx(1.2 * 9.81 * 1.6e-3).epsilon(0.02));
+  std::ifstream steps("run_outputs/gas/gas_steps.csv");
+  std::getline(steps, line);
+  CHECK(line == "t,simple_iterations,residual,linear_iterations,cfl");
+  rows = 0;
+  while (std::getline(steps, line)) ++rows;
+  CHECK(rows == 20);
+  CHECK(fs::exists("run_outputs/gas/frames/gas_000002.vti"));
+  CHECK(slurp("run_outputs/gas/series.pvd").find("group=\"gas\"") != std::string::npos);
 }
