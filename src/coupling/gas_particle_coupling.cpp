@@ -16,7 +16,7 @@ inline double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 
 template <int D>
 GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, double eps_floor)
-    : g_(grid), eps_floor_(eps_floor) {
+    : g_(grid), eps_floor_(eps_floor), cells_(grid.interior()) {
   eps_.assign(g_.total, 1.0);
 }
 
@@ -35,7 +35,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   const double vc = g_.cell_volume();
   floored_ = 0;
   min_raw_ = 1;
-  for (std::size_t c : g_.interior()) {
+  for (std::size_t c : cells_) {
     const double e = 1 - vp[c] / vc;  // Eq. 14
     min_raw_ = std::min(min_raw_, e);
     if (e < eps_floor_) ++floored_;

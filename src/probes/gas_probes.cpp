@@ -58,7 +58,9 @@ class GasPointProbe final : public SeriesProbe<D> {
 template <int D>
 class PressureDropProbe final : public SeriesProbe<D> {
  public:
-  PressureDropProbe(const ProbeSpec& spec, const GasGrid<D>& g) : SeriesProbe<D>(spec, {"t", "dp"}), g_(g) {}
+  PressureDropProbe(const ProbeSpec& spec, const GasGrid<D>& g) : SeriesProbe<D>(spec, {"t", "dp"}), g_(g) {
+    for (std::size_t c : g_.interior()) cells_.push_back({c, g_.coords(c)[spec.axis]});
+  }
   void sample(double t, const ProbeInput<D>& in) override {
     const auto& p = in.gas->pressure();
     this->w_.row({t, plane_mean(p, this->spec_.from) - plane_mean(p, this->spec_.to)});
@@ -72,8 +74,7 @@ class PressureDropProbe final : public SeriesProbe<D> {
     const double t = s - j0;
     double sum = 0;
     std::size_t count = 0;
-    for (std::size_t c : g_.interior()) {
-      const int j = g_.coords(c)[a];
+    for (const auto& [c, j] : cells_) {
       if (j == j0) sum += (1 - t) * p[c];
       if (j == j1) sum += t * p[c];
       if (j == j0) ++count;
@@ -81,6 +82,7 @@ class PressureDropProbe final : public SeriesProbe<D> {
     return sum / static_cast<double>(count);
   }
   GasGrid<D> g_;
+  std::vector<std::pair<std::size_t, int>> cells_;  // interior cell, its layer along the axis
 };
 
 // gas_mass: t,mass = sum eps_e rho V_cell.

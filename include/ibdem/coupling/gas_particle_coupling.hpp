@@ -56,6 +56,7 @@ class GasParticleCoupling {
  private:
   GasGrid<D> g_;
   double eps_floor_;
+  std::vector<std::size_t> cells_;  // interior cells
   std::vector<double> eps_;
   std::vector<Stencil<D>> cell_w_;
   std::vector<std::array<Stencil<D>, D>> face_w_;
