@@ -54,10 +54,16 @@ target_include_directories(ibdem_io PUBLIC include ${CMAKE_BINARY_DIR}/generated
 target_link_libraries(ibdem_io PUBLIC ibdem_core VTK::CommonCore VTK::CommonDataModel VTK::IOXML
                       PRIVATE ${HDF5_C_LIBRARIES} CGAL::CGAL)
 
+# Geometry: analytic shapes, STL surfaces through CGAL, distance grids.
+file(GLOB_RECURSE IBDEM_GEOMETRY_SOURCES CONFIGURE_DEPENDS src/geometry/*.cpp)
+add_library(ibdem_geometry STATIC ${IBDEM_GEOMETRY_SOURCES})
+target_include_directories(ibdem_geometry PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(ibdem_geometry PUBLIC ibdem_core PRIVATE CGAL::CGAL)
+
 # The commands: simulation set-up, the run loop, check, progress.
 file(GLOB_RECURSE IBDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_library(ibdem_app STATIC ${IBDEM_APP_SOURCES})
-target_link_libraries(ibdem_app PUBLIC ibdem_io ibdem_core)
+target_link_libraries(ibdem_app PUBLIC ibdem_io ibdem_geometry ibdem_core)
 
 add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE ibdem_app)

@@ -1,0 +1,48 @@
+#pragma once
+// A solid in its own (body) frame, queried by signed distance. One
+// geometry serves the gas (alpha of Eqs. 25-27) and the particles (contact
+// with the body), so both see the same surface.
+//
+// Sign convention of Eq. 25: the distance is POSITIVE in the fluid
+// (outside the solid) and negative inside it; the normal is the outward
+// unit normal of the solid (pointing into the fluid), the gradient of the
+// distance. An inverted shape (a container) swaps inside and outside.
+#include <array>
+#include <memory>
+#include <string>
+
+#include "ibdem/util/vec.hpp"
+
+namespace ibdem {
+
+// Volume properties at unit density, in the shape's frame.
+struct MassProperties {
+  double volume = 0;                 // m^3
+  Vec<3> centroid{{0, 0, 0}};        // m
+  std::array<double, 9> inertia{};   // about the centroid, row-major, kg m^2 per (kg/m^3)
+};
+
+class SolidShape {
+ public:
+  virtual ~SolidShape() = default;
+  // Signed distance from x to the surface (> 0 in the fluid); if n is not
+  // null, the outward unit normal of the solid at the nearest surface point.
+  virtual double distance(const Vec<3>& x, Vec<3>* n) const = 0;
+  // Bounding box of the surface (m).
+  virtual Vec<3> lower() const = 0;
+  virtual Vec<3> upper() const = 0;
+  // Volume properties of the solid; volume 0 if unbounded (an inverted shape).
+  virtual MassProperties mass_properties() const = 0;
+  // One line: "sphere r = ...", "STL file.stl, 1280 triangles", ...
+  virtual std::string describe() const = 0;
+};
+
+// Analytic shapes, centred on the origin (exact distances).
+std::unique_ptr<SolidShape> make_sphere(double radius);
+// Length 0: infinite along the axis (a 2-D disc in the plane normal to it).
+std::unique_ptr<SolidShape> make_cylinder(double radius, Vec<3> axis, double length);
+std::unique_ptr<SolidShape> make_box(Vec<3> half_extents);
+// The complement: the solid outside the surface (a box or pipe container).
+std::unique_ptr<SolidShape> make_inverted(std::unique_ptr<SolidShape> inner);
+
+}  // namespace ibdem

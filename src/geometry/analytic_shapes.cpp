@@ -1,0 +1,187 @@
+// Analytic solids with exact signed distances (> 0 in the fluid) and
+// closed-form volume properties: sphere, cylinder, box, and the complement
+// of any shape (a container).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "ibdem/geometry/solid_shape.hpp"
+
+namespace ibdem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Vec<3> unit(Vec<3> a) {
+  const double l = norm(a);
+  return l > 0 ? a * (1 / l) : Vec<3>{{0, 0, 1}};
+}
+
+// Some unit vector normal to a (for points on an axis).
+Vec<3> any_normal(const Vec<3>& a) {
+  const Vec<3> t = std::abs(a[0]) < 0.9 ? Vec<3>{{1, 0, 0}} : Vec<3>{{0, 1, 0}};
+  return unit(cross(a, t));
+}
+
+class Sphere final : public SolidShape {
+ public:
+  explicit Sphere(double r) : r_(r) {}
+  double distance(const Vec<3>& x, Vec<3>* n) const override {
+    const double l = norm(x);
+    if (n) *n = l > 0 ? x * (1 / l) : Vec<3>{{1, 0, 0}};
+    return l - r_;
+  }
+  Vec<3> lower() const override { return {{-r_, -r_, -r_}}; }
+  Vec<3> upper() const override { return {{r_, r_, r_}}; }
+  MassProperties mass_properties() const override {
+    MassProperties m;
+    m.volume = 4.0 / 3.0 * kPi * r_ * r_ * r_;
+    const double i = 0.4 * m.volume * r_ * r_;  // 2/5 m r^2
+    m.inertia = {i, 0, 0, 0, i, 0, 0, 0, i};
+    return m;
+  }
+  std::string describe() const override {
+    std::ostringstream s;
+    s << "sphere, radius " << r_ << " m";
+    return s.str();
+  }
+
+ private:
+  double r_;
+};
+
+class Cylinder final : public SolidShape {
+ public:
+  Cylinder(double r, Vec<3> axis, double length) : r_(r), a_(unit(axis)), half_(0.5 * length) {}
+  double distance(const Vec<3>& x, Vec<3>* n) const override {
+    const double z = dot(x, a_);
+    const Vec<3> radial = x - a_ * z;
+    const double rho = norm(radial);
+    const Vec<3> er = rho > 0 ? radial * (1 / rho) : any_normal(a_);
+    const double dr = rho - r_;
+    if (half_ <= 0) {  // infinite
+      if (n) *n = er;
+      return dr;
+    }
+    const double dz = std::abs(z) - half_;
+    const Vec<3> ez = a_ * (z >= 0 ? 1.0 : -1.0);
+    if (dr > 0 && dz > 0) {  // nearest point on the rim
+      const double l = std::hypot(dr, dz);
+      if (n) *n = (er * dr + ez * dz) * (1 / l);
+      return l;
+    }
+    if (dr >= dz) {
+      if (n) *n = er;
+      return dr;
+    }
+    if (n) *n = ez;
+    return dz;
+  }
+  Vec<3> lower() const override { return corner(-1); }
+  Vec<3> upper() const override { return corner(1); }
+  MassProperties mass_properties() const override {
+    MassProperties m;
+    if (half_ <= 0) return m;  // unbounded
+    const double L = 2 * half_;
+    m.volume = kPi * r_ * r_ * L;
+    const double ia = 0.5 * m.volume * r_ * r_;                       // about the axis
+    const double it = m.volume * (3 * r_ * r_ + L * L) / 12.0;          // about a diameter
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) m.inertia[3 * i + j] = (i == j ? it : 0.0) + (ia - it) * a_[i] * a_[j];
+    return m;
+  }
+  std::string describe() const override {
+    std::ostringstream s;
+    s << "cylinder, radius " << r_ << " m, axis (" << a_[0] << ", " << a_[1] << ", " << a_[2] << "), length ";
+    if (half_ > 0) s << 2 * half_ << " m"; else s << "infinite";
+    return s.str();
+  }
+
+ private:
+  Vec<3> corner(double s) const {
+    Vec<3> c;
+    const double big = 1e30;
+    for (int k = 0; k < 3; ++k) {
+      // Extent of a disc of radius r normal to a, plus the axis half-length.
+      const double disc = r_ * std::sqrt(std::max(0.0, 1 - a_[k] * a_[k]));
+      c[k] = s * (half_ > 0 ? disc + half_ * std::abs(a_[k]) : (std::abs(a_[k]) > 1e-12 ? big : disc));
+    }
+    return c;
+  }
+  double r_;
+  Vec<3> a_;
+  double half_;
+};
+
+class Box final : public SolidShape {
+ public:
+  explicit Box(Vec<3> h) : h_(h) {}
+  double distance(const Vec<3>& x, Vec<3>* n) const override {
+    Vec<3> q;
+    for (int k = 0; k < 3; ++k) q[k] = std::abs(x[k]) - h_[k];
+    const double inside = std::max({q[0], q[1], q[2]});
+    if (inside <= 0) {  // nearest face
+      const int k = q[0] == inside ? 0 : (q[1] == inside ? 1 : 2);
+      if (n) {
+        *n = Vec<3>::zero();
+        (*n)[k] = x[k] >= 0 ? 1.0 : -1.0;
+      }
+      return inside;
+    }
+    Vec<3> out;
+    for (int k = 0; k < 3; ++k) out[k] = std::max(q[k], 0.0) * (x[k] >= 0 ? 1.0 : -1.0);
+    const double l = norm(out);
+    if (n) *n = out * (1 / l);
+    return l;
+  }
+  Vec<3> lower() const override { return -h_; }
+  Vec<3> upper() const override { return h_; }
+  MassProperties mass_properties() const override {
+    MassProperties m;
+    m.volume = 8 * h_[0] * h_[1] * h_[2];
+    const double a = 2 * h_[0], b = 2 * h_[1], c = 2 * h_[2];
+    m.inertia = {m.volume * (b * b + c * c) / 12, 0, 0, 0, m.volume * (a * a + c * c) / 12, 0, 0, 0,
+                 m.volume * (a * a + b * b) / 12};
+    return m;
+  }
+  std::string describe() const override {
+    std::ostringstream s;
+    s << "box, half extents (" << h_[0] << ", " << h_[1] << ", " << h_[2] << ") m";
+    return s.str();
+  }
+
+ private:
+  Vec<3> h_;
+};
+
+class Inverted final : public SolidShape {
+ public:
+  explicit Inverted(std::unique_ptr<SolidShape> s) : s_(std::move(s)) {}
+  double distance(const Vec<3>& x, Vec<3>* n) const override {
+    const double d = s_->distance(x, n);
+    if (n) *n = -*n;
+    return -d;
+  }
+  Vec<3> lower() const override { return s_->lower(); }
+  Vec<3> upper() const override { return s_->upper(); }
+  MassProperties mass_properties() const override { return {}; }
+  std::string describe() const override { return s_->describe() + ", inverted (a container)"; }
+
+ private:
+  std::unique_ptr<SolidShape> s_;
+};
+
+}  // namespace
+
+std::unique_ptr<SolidShape> make_sphere(double radius) { return std::make_unique<Sphere>(radius); }
+std::unique_ptr<SolidShape> make_cylinder(double radius, Vec<3> axis, double length) {
+  return std::make_unique<Cylinder>(radius, axis, length);
+}
+std::unique_ptr<SolidShape> make_box(Vec<3> half_extents) { return std::make_unique<Box>(half_extents); }
+std::unique_ptr<SolidShape> make_inverted(std::unique_ptr<SolidShape> inner) {
+  return std::make_unique<Inverted>(std::move(inner));
+}
+
+}  // namespace ibdem
