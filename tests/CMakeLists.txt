@@ -45,3 +45,5 @@ ibdem_test(verification_packed_bed SOURCES verification/packed_bed.cpp LIBS ibde
 ibdem_test(validation_fluidization SOURCES validation/fluidization.cpp LABEL validation TIMEOUT 7200 LIBS ibdem_io)
 add_dependencies(validation_fluidization ibdem)
 vtk_module_autoinit(TARGETS validation_fluidization MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+ibdem_test(unit_solid_fraction SOURCES unit/solid_fraction.cpp LIBS ibdem_geometry)
+ibdem_test(verification_ibm_momentum SOURCES verification/ibm_momentum.cpp LIBS ibdem_geometry)

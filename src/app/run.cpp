@@ -29,18 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// What the scene asks for that this version cannot do yet: refused before
-// anything runs, rather than run without it.
-void refuse_unbuilt(const Scene& s) {
-  if (!s.bodies.empty())
-    throw InputError(s.file + ": [[bodies]]: immersed bodies are not part of this version of ibdem yet; "
-                              "remove the [[bodies]] tables");
-  for (const auto& p : s.probes)
-    if (p.type == "body" || p.type == "residence_index")
-      throw InputError(s.file + ": [[probes]] \"" + p.name + "\": type \"" + p.type +
-                       "\" needs bodies, which this version does not have yet");
-}
-
 int thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
 
 std::string limits_json(const std::vector<StepLimit>& limits) {
@@ -94,6 +82,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                        " s before the particles came to rest (rms speed above settle_speed)");
 
   auto probes = make_particle_probes<D>(s, dem.particles().size());
+  for (auto& p : make_body_probes<D>(s, sim.bodies(), sim.slab_depth())) probes.push_back(std::move(p));
   if (gas)
     for (auto& p : make_gas_probes<D>(s, *gas)) probes.push_back(std::move(p));
   for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
@@ -113,7 +102,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     for (std::size_t k = 0; k < probes.size(); ++k) {
       const double iv = probes[k]->spec().interval;
       if (force || iv == 0 || t >= next_sample[k] - half_step) {
-        probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas});
+        probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame()});
         next_sample[k] += iv;
         while (iv > 0 && next_sample[k] <= t) next_sample[k] += iv;
       }
@@ -175,7 +164,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
   progress.done(sim_time, step, dem.particles().size());
   for (auto& p : probes) {
-    p->finish(sim_time, ProbeInput<D>{dem.particles(), gas});
+    p->finish(sim_time, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame()});
     p->flush();
   }
   if (res.status == "interrupted")
@@ -213,6 +202,23 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                          "(largest residual " + std::to_string(gst.max_residual) + "); raise max_iterations");
   }
   if (frames) timings.num("output", output_seconds);
+  std::vector<std::string> bodies_json;
+  if (!sim.bodies().empty()) {
+    double ibm_seconds = sim.ibm() ? sim.ibm()->update_seconds() : 0.0;
+    timings.num("bodies", sim.body_seconds() + ibm_seconds);
+    for (const auto& b : sim.bodies()) {
+      auto vec = [](const Vec<D>& v) {
+        std::vector<std::string> c;
+        for (int a = 0; a < D; ++a) c.push_back(Json::number(v[a]));
+        return Json::array(c);
+      };
+      Json::Object bo;
+      bo.str("name", b.name()).str("shape", b.shape().describe()).add("centre", vec(b.center()))
+          .add("velocity", vec(b.velocity())).add("force_gas", vec(b.gas_force)).add("force_contact", vec(b.contact_force));
+      if (b.is_free()) bo.num("mass", b.mass());
+      bodies_json.push_back(bo.dump(4));
+    }
+  }
   Json::Object probes_json;
   for (const auto& p : probes) {
     Json::Object po;
@@ -252,6 +258,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .add("stability", limits_json(limits))
       .add("probes", probes_json.dump(2));
   if (gas) r.add("gas", gas_json.dump(2));
+  if (!bodies_json.empty()) r.add("bodies", Json::array(bodies_json));
   if (!res.message.empty()) r.str("error", res.message);
   std::ofstream rep(fs::path(res.out_dir) / "report.json");
   rep << r.dump() << "\n";
@@ -306,14 +313,12 @@ void check_dim(const Scene& s, std::ostream& out) {
 }  // namespace
 
 RunResult run_scene(const Scene& s, const RunOptions& o) {
-  refuse_unbuilt(s);
   if (o.resume)
     throw InputError("--resume: this version writes no checkpoints yet, so there is nothing to resume");
   return s.dimensions == 2 ? run_dim<2>(s, o) : run_dim<3>(s, o);
 }
 
 void check_scene(const Scene& s, std::ostream& out) {
-  refuse_unbuilt(s);
   if (s.dimensions == 2) check_dim<2>(s, out); else check_dim<3>(s, out);
 }
 

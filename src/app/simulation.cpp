@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ibdem/dem/insertion.hpp"
+#include "ibdem/geometry/body_shape.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -21,8 +22,21 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
 
 template <int D>
 Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), threads_(threads) {
+  for (int a = 0; a < D; ++a) {
+    frame_.periodic[a] = s.periodic[a];
+    frame_.lower[a] = s.lower[a];
+    frame_.length[a] = s.upper[a] - s.lower[a];
+  }
+  make_bodies();
   Particles<D> p;
-  create_particles<D>(s, rng_, p);
+  InsideSolid<D> in_solid;
+  if (!bodies_.empty())
+    in_solid = [this](const Vec<D>& x, double r) {
+      for (const auto& b : bodies_)
+        if (b.distance(frame_.image_of(b, x), nullptr) < r) return true;
+      return false;
+    };
+  create_particles<D>(s, rng_, p, in_solid);
   dt_ = resolve_dem_time_step(s);
   Box box;
   box.lower = s.lower;
@@ -38,7 +52,12 @@ Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), th
   ds.threads = threads;
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s.gravity[k];
+  double dsum = 0;
+  for (double r : p.radius) dsum += 2 * r;
+  depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
+  for (auto& b : bodies_) b.set_slab_depth(depth_);
   dem_ = std::make_unique<DemSolver<D>>(std::move(p), MaterialTable(s), box, domain_walls(s), s.wall_material, g, ds);
+  if (!bodies_.empty()) dem_->attach_bodies(&bodies_, frame_);
   bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
   if (any_settle) settle();
   assign_bands();
@@ -94,6 +113,13 @@ void Simulation<D>::make_gas() {
   }
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc);
   coupling_ = std::make_unique<GasParticleCoupling<D>>(grid);
+  if (!bodies_.empty()) {
+    std::array<double, D> up{};
+    for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
+    ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
+    ibm_->update(bodies_, *gas_);
+    coupling_->set_solid_fraction(&ibm_->cell_alpha());
+  }
   // The gas at rest over the (settled) bed, and the forces it exerts.
   gas_->initialize(coupling_->void_fraction(p));
   coupling_->deposit_drag(p, *gas_);
@@ -101,21 +127,83 @@ void Simulation<D>::make_gas() {
 }
 
 template <int D>
+void Simulation<D>::make_bodies() {
+  if (s_.bodies.empty()) return;
+  // Distance-cache spacing for STL surfaces: a tenth of the smallest
+  // particle radius (interpolation error ~ spacing^2 x curvature).
+  double rmin = 1e300;
+  for (const auto& sp : s_.species) rmin = std::min(rmin, 0.5 * sp.diameter_mean);
+  if (!(rmin < 1e299)) rmin = 1e-4;
+  bodies_.reserve(s_.bodies.size());
+  for (const auto& b : s_.bodies) {
+    BodyMotion m;
+    if (b.motion == "sinusoidal") {
+      m.kind = BodyMotion::Kind::Sinusoidal;
+      m.direction = {{b.direction[0], b.direction[1], b.direction[2]}};
+      m.amplitude = b.amplitude;
+      m.frequency = b.frequency;
+    } else if (b.motion == "rotating") {
+      m.kind = BodyMotion::Kind::Rotating;
+      m.axis = {{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}};
+      m.angular_velocity = b.angular_velocity;
+    } else if (b.motion == "free") {
+      m.kind = BodyMotion::Kind::Free;
+      m.density = b.density;
+    }
+    Vec<D> pos;
+    for (int a = 0; a < D; ++a) pos[a] = b.position[a];
+    try {
+      bodies_.emplace_back(b.name, make_body_shape(s_, b, 0.1 * rmin), m, b.material, pos, 1.0);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      if (what.rfind(s_.file, 0) == 0) throw;
+      throw InputError(s_.file + ": [[bodies]] \"" + b.name + "\": " + what);
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::move_bodies() {
+  if (bodies_.empty()) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double t = static_cast<double>(steps_ + 1) * dt_;
+  for (auto& b : bodies_) {
+    if (b.is_free()) {
+      Vec<D> F = b.gas_force + b.contact_force;
+      for (int a = 0; a < D; ++a) F[a] += b.mass() * s_.gravity[a];  // Eq. 28's m g
+      b.integrate(dt_, F, b.gas_torque + b.contact_torque);
+    } else {
+      b.set_time(t);
+    }
+  }
+  body_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int D>
+void Simulation<D>::dem_step() {
+  move_bodies();  // 2. the bodies
+  dem_->step();   // 1. the particles (Eqs. 1-2)
+  ++steps_;
+}
+
+template <int D>
 int Simulation<D>::advance() {
   if (!gas_) {
-    dem_->step();  // 1. particles (Eqs. 1-2)
+    dem_step();
     return 1;
   }
   using Clock = std::chrono::steady_clock;
-  for (int k = 0; k < sub_; ++k) dem_->step();  // 1. particles, the gas's force held
+  for (int k = 0; k < sub_; ++k) dem_step();  // 1-2. particles and bodies, the gas's force held
   auto& p = dem_->particles();
   auto t0 = Clock::now();
+  if (ibm_) ibm_->update(bodies_, *gas_);          // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27)
   const auto& eps = coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
   coupling_->deposit_drag(p, *gas_);             //    drag coefficients (Eqs. 5, 11)
   auto t1 = Clock::now();
-  const GasStepStats& st = gas_->step(eps);        // 4-9. the gas (Eqs. 18-22, A1-A20)
+  const GasStepStats& st = gas_->step(eps);        // 4-9. the gas (Eqs. 18-24, A1-A20)
   auto t2 = Clock::now();
   coupling_->particle_forces(p, *gas_, dem_->external_force());  // Eq. 3 for the next steps
+  if (ibm_) ibm_->collect_forces(bodies_, *gas_);                 // Eqs. 28-29: - int f' dV
   auto t3 = Clock::now();
   auto& g = gas_stats_;
   ++g.steps;
@@ -149,6 +237,7 @@ void Simulation<D>::settle() {
   auto& p = dem_->particles();
   std::uint64_t n = 0;
   setup_.settled = false;
+  for (auto& b : bodies_) b.stop();  // bodies at rest in their t = 0 pose
   while (n < max_steps) {
     dem_->step();
     ++n;
@@ -163,6 +252,7 @@ void Simulation<D>::settle() {
   }
   for (auto& v : p.v) v = Vec<D>::zero();
   for (auto& w : p.w) w = spin_zero<D>();
+  for (auto& b : bodies_) b.set_time(0);
   dem_->compute_forces();
   dem_->reset_timings();  // the run's timings start at t = 0; settling is "setup"
   setup_.settle_steps = n;

@@ -50,13 +50,24 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& g
   beta_.resize(n);
   v_dep_.resize(n);
   const double mu = gas.settings().viscosity;
-  const auto& eps = eps_;  // this step's eps = eps_e without bodies (Eq. 20)
+  // Eq. 20: the real void fraction (eps_e - alpha) / (1 - alpha) where a
+  // body shares the cell; eps_e itself without bodies.
+  const std::vector<double>* eps_ptr = &eps_;
+  if (alpha_) {
+    eps_real_.resize(g_.total);
+    for (std::size_t c = 0; c < g_.total; ++c) {
+      const double al = std::min((*alpha_)[c], 0.95);
+      eps_real_[c] = std::clamp((eps_[c] - al) / (1 - al), eps_floor_, 1.0);
+    }
+    eps_ptr = &eps_real_;
+  }
+  const auto& eps = *eps_ptr;
   const auto& rho = gas.density();
 #pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
   for (std::size_t i = 0; i < n; ++i) {
     const double e = cell_w_[i].gather(eps), r = cell_w_[i].gather(rho);
     Vec<D> slip;
-    for (int a = 0; a < D; ++a) slip[a] = face_w_[i][a].gather(gas.velocity(a)) - p.v[i][a];
+    for (int a = 0; a < D; ++a) slip[a] = face_w_[i][a].gather(gas.fluid_velocity(a)) - p.v[i][a];
     beta_[i] = drag::DiFelice::beta(r, mu, 2 * p.radius[i], e, norm(slip));  // Eqs. 3, 5
     v_dep_[i] = p.v[i];
   }
@@ -88,7 +99,7 @@ void GasParticleCoupling<D>::particle_forces(const Particles<D>& p, const GasSol
     const double vp = sphere_volume(p.radius[i]);
     for (int a = 0; a < D; ++a) {
       const auto& st = face_w_[i][a];
-      const double u = st.gather(gas.velocity(a));
+      const double u = st.gather(gas.fluid_velocity(a));  // u_f, Eq. 16
       drag_[i][a] = beta_[i] * (u - v_dep_[i][a]);  // eps f_d
       // Eq. 3: -v_p grad p + v_p div tau + eps f_d
       force[i][a] = vp * (-st.gather(gas.pressure_gradient(a)) + st.gather(gas.stress_divergence(a))) + drag_[i][a];
@@ -103,7 +114,7 @@ std::array<std::vector<double>, D> GasParticleCoupling<D>::gas_drag_field(const 
     F[a].assign(g_.total, 0.0);
     const auto& B = gas.drag_coefficient()[a];
     const auto& S = gas.drag_source()[a];
-    const auto& u = gas.velocity(a);
+    const auto& u = gas.fluid_velocity(a);  // the drag acts at u_f (Eq. 16)
     for (std::size_t f = 0; f < g_.total; ++f) F[a][f] = B[f] * u[f] - S[f];  // F*_fp, Eq. 11
   }
   return F;

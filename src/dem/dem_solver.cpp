@@ -47,6 +47,7 @@ void DemSolver<D>::rebuild() {
     const std::vector<std::uint32_t> order = nl_.cell_order(p_);
     p_.permute(order);
     for (auto& wh : wall_hist_) Particles<D>::permute_field(wh, order);
+    for (auto& bh : body_hist_) Particles<D>::permute_field(bh, order);
     if (!f_ext_.empty()) Particles<D>::permute_field(f_ext_, order);
   }
   nl_.build(p_);
@@ -54,7 +55,122 @@ void DemSolver<D>::rebuild() {
   for (std::size_t i = 0; i < p_.size(); ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
   hist_.assign(nl_.pair_count(), {Vec<D>::zero(), 0.0});
   if (!old_offset.empty()) transfer_history(old_offset, old_partner, old_hist, old_id);
+  find_body_candidates();
   tm_.neighbor += seconds_since(t0);
+}
+
+template <int D>
+void DemSolver<D>::attach_bodies(std::vector<RigidBody<D>>* bodies, const PeriodicFrame<D>& frame) {
+  bodies_ = bodies;
+  frame_ = frame;
+  const std::size_t nb = bodies ? bodies->size() : 0;
+  body_hist_.assign(nb, std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
+  for (auto& sc : scratch_) {
+    sc.body_f.assign(nb, Vec<D>::zero());
+    sc.body_t.assign(nb, spin_zero<D>());
+  }
+  find_body_candidates();
+  compute_forces();
+}
+
+namespace {
+// A scalar that changes with a body's rotation: the angle in 2-D, the
+// rotation matrix's first column in 3-D (its change bounds the rotation angle).
+template <int D>
+double rotation_signature(const RigidBody<D>& b) {
+  if constexpr (D == 2) return b.angle();
+  else return b.rotation()[0] + 2 * b.rotation()[3] + 4 * b.rotation()[6];
+}
+}  // namespace
+
+template <int D>
+void DemSolver<D>::find_body_candidates() {
+  if (!bodies_) return;
+  const std::size_t nb = bodies_->size();
+  body_cand_.assign(nb, {});
+  body_cand_pos_.resize(nb);
+  body_cand_angle_.resize(nb);
+  const double skin = nl_.skin();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const RigidBody<D>& body = (*bodies_)[b];
+    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+      const Vec<D> y = frame_.image_of(body, p_.x[i]);
+      if (body.distance(y, nullptr) - p_.radius[i] < skin) body_cand_[b].push_back(i);
+    }
+    body_cand_pos_[b] = body.center();
+    body_cand_angle_[b] = rotation_signature(body);
+  }
+}
+
+template <int D>
+bool DemSolver<D>::bodies_moved_far() const {
+  if (!bodies_) return false;
+  for (std::size_t b = 0; b < bodies_->size(); ++b) {
+    const RigidBody<D>& body = (*bodies_)[b];
+    if (!body.moves()) continue;
+    // Surface travel bound: translation plus rotation angle times the reach.
+    const double travel = norm(body.center() - body_cand_pos_[b]) +
+                          std::abs(rotation_signature(body) - body_cand_angle_[b]) * body.reach();
+    if (travel > 0.5 * nl_.skin()) return true;
+  }
+  return false;
+}
+
+// Particle-body contacts: Hertz-Mindlin (Eqs. 34-36) with the body's
+// material, m* = m_i (a body far heavier than a particle, or driven), at
+// the body's surface velocity at the contact point.
+template <int D>
+void DemSolver<D>::body_contacts(std::uint32_t lo, std::uint32_t hi, int tid, double& worst, std::int64_t& wi,
+                                 std::int64_t& wj) {
+  ThreadScratch& sc = scratch_[tid];
+  const double dt = s_.dt;
+  for (std::size_t b = 0; b < body_cand_.size(); ++b) {
+    RigidBody<D>& body = (*bodies_)[b];
+    auto& bh = body_hist_[b];
+    Vec<D> fb = Vec<D>::zero();
+    Spin<D> tb = spin_zero<D>();
+    const auto& cand = body_cand_[b];
+    for (auto it = std::lower_bound(cand.begin(), cand.end(), lo); it != cand.end() && *it < hi; ++it) {
+      const std::uint32_t i = *it;
+      const Vec<D> y = frame_.image_of(body, p_.x[i]);
+      Vec<D> n;
+      const double gap = body.distance(y, &n);
+      const double ri = p_.radius[i];
+      const double overlap = ri - gap;
+      if (overlap <= 0.0) {
+        if (bh[i].radius != 0.0) bh[i].radius = 0.0;
+        continue;
+      }
+      const Vec<D> nrm = -n;  // from the particle towards the body
+      const double li = ri - 0.5 * overlap;
+      const Vec<D> xc = y + nrm * li;
+      const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li) - body.point_velocity(xc);
+      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
+                                                       mat_(p_.material[i], body.material()), bh[i], dt);
+      p_.f[i] += F.on_i;
+      p_.t[i] += cross(nrm, F.tangential) * li;
+      fb -= F.on_i;
+      tb += cross(xc - body.center(), -F.on_i);
+      const double ratio = overlap / ri;
+      if (ratio > worst) { worst = ratio; wi = i; wj = -1000 - static_cast<std::int64_t>(b); }
+    }
+    sc.body_f[b] = fb;
+    sc.body_t[b] = tb;
+  }
+}
+
+template <int D>
+void DemSolver<D>::sum_body_forces(int nthreads) {
+  if (!bodies_) return;
+  for (std::size_t b = 0; b < bodies_->size(); ++b) {
+    RigidBody<D>& body = (*bodies_)[b];
+    body.contact_force = Vec<D>::zero();
+    body.contact_torque = spin_zero<D>();
+    for (int t = 0; t < nthreads; ++t) {
+      body.contact_force += scratch_[t].body_f[b];
+      body.contact_torque += scratch_[t].body_t[b];
+    }
+  }
 }
 
 // Contact history survives rebuilds: each active contact is found again in
@@ -161,6 +277,7 @@ void DemSolver<D>::forces_range(std::uint32_t lo, std::uint32_t hi, int tid) {
       if (ratio > my_worst) { my_worst = ratio; wi = i; wj = -1 - static_cast<std::int64_t>(w); }
     }
   }
+  if (bodies_) body_contacts(lo, hi, tid, my_worst, wi, wj);
   sc.worst = my_worst;
   sc.worst_i = wi;
   sc.worst_j = wj;
@@ -190,6 +307,7 @@ void DemSolver<D>::compute_forces() {
     apply_deferred(lo, hi, nt);
   }
   finish_overlap(nth);
+  sum_body_forces(nth);
   tm_.contacts += seconds_since(t0);
 }
 
@@ -243,6 +361,12 @@ void DemSolver<D>::step() {
         rebuild();
         rebuilt = true;
         t_rebuild = seconds_since(tr);
+      } else if (bodies_moved_far()) {
+        const auto tr = Clock::now();
+        find_body_candidates();
+        rebuilt = true;
+        t_rebuild = seconds_since(tr);
+        tm_.neighbor += t_rebuild;
       }
     }  // implicit barrier
     forces_range(lo, hi, tid);
@@ -266,6 +390,7 @@ void DemSolver<D>::step() {
   }
   if (rebuilt) tm_.contacts -= t_rebuild;
   finish_overlap(nth);
+  sum_body_forces(nth);
   double check = 0;
   for (int t = 0; t < nth; ++t) check += scratch_[t].check;
   ++steps_;
@@ -289,6 +414,8 @@ void DemSolver<D>::check_state() const {
     m << "overlap of " << max_overlap_ << " of the smaller radius between particle id " << p_.id[worst_pair_[0]];
     if (worst_pair_[1] >= 0)
       m << " and particle id " << p_.id[worst_pair_[1]];
+    else if (worst_pair_[1] <= -1000)
+      m << " and body " << (*bodies_)[-1000 - worst_pair_[1]].name();
     else
       m << " and domain wall " << (-1 - worst_pair_[1]);
     m << " at DEM step " << steps_ << " (limit [dem] max_overlap = " << s_.max_overlap

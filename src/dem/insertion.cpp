@@ -126,7 +126,7 @@ double gaussian_diameter(const SpeciesSpec& sp, std::mt19937_64& rng) {
 }  // namespace
 
 template <int D>
-void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p) {
+void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p, const InsideSolid<D>& in_solid) {
   double dmax = 0;
   for (const auto& sp : s.species)
     dmax = std::max(dmax, sp.file.empty() ? sp.diameter_mean + 3 * sp.diameter_std : 0.0);
@@ -188,7 +188,7 @@ void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p) {
                              " than a particle diameter (" + std::to_string(d) + " m); enlarge insert");
           sp_x[a] = lo + (hi - lo) * u(rng);
         }
-        ok = !grid.overlaps(sp_x, r, p);
+        ok = !grid.overlaps(sp_x, r, p) && !(in_solid && in_solid(sp_x, r));
       }
       if (!ok)
         throw InputError(where + ": could place only " + std::to_string(placed) + " of " + std::to_string(sp.count) +
@@ -201,7 +201,7 @@ void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p) {
   }
 }
 
-template void create_particles<2>(const Scene&, std::mt19937_64&, Particles<2>&);
-template void create_particles<3>(const Scene&, std::mt19937_64&, Particles<3>&);
+template void create_particles<2>(const Scene&, std::mt19937_64&, Particles<2>&, const InsideSolid<2>&);
+template void create_particles<3>(const Scene&, std::mt19937_64&, Particles<3>&, const InsideSolid<3>&);
 
 }  // namespace ibdem

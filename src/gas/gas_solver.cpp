@@ -32,6 +32,7 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
       throw InputError("[gas] cells: a non-periodic axis needs at least 2 cells");
   }
   const std::size_t T = g_.total;
+  // alpha_, uobj_, fprime_, uf_ stay empty until enable_immersed_boundary().
   for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_}) f->assign(T, 0.0);
   for (int a = 0; a < D; ++a)
     for (auto* f : {&u_[a], &G_[a], &Gn_[a], &H_[a], &B_[a], &S_[a], &gradp_[a], &divtau_[a], &dfac_[a]})
@@ -100,6 +101,12 @@ void GasSolver<D>::initialize(const std::vector<double>& eps_e) {
   finish_step(false);
   steps_ = 0;
   initialized_ = true;
+}
+
+template <int D>
+void GasSolver<D>::enable_immersed_boundary() {
+  for (int a = 0; a < D; ++a)
+    for (auto* f : {&alpha_[a], &uobj_[a], &fprime_[a], &uf_[a]}) f->assign(g_.total, 0.0);
 }
 
 template <int D>
@@ -305,9 +312,23 @@ void GasSolver<D>::predict_fluxes() {
       // a gas at rest in hydrostatic balance stays at rest.
       const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + mf * ga) -
                           dt * ef * ((pstar_[f] - pstar_[f - sa]) / ha + drive);
-      const double al = ibm ? alpha_[a][f] : 0.0;
-      G_[a][f] = (1 - al) * d * base + (ibm ? al * mf * uobj_[a][f] : 0.0);
-      dfac_[a][f] = (1 - al) * d * ef * dt / ha;  // dG / d(p_L - p_U)
+      if (ibm) {
+        // Eqs. 21 + 24: G^{n+1} = (1 - alpha) G* + alpha eps_e rho U_obj, with
+        // G* = d base the flux without the body (its drag at u_f = G* / (eps_e rho)).
+        // Eq. 16 inverted: u = (1 - alpha) u_f + alpha U_obj at the face, so
+        // u_f = G* / (eps_e rho), with no division by eps_e - alpha; the
+        // particles feel u_f, the gas its drag at u_f, and the virtual force
+        // is f' = (G^{n+1} - G*) / dt = alpha eps_e rho (U_obj - u_f) / dt (Eq. 24).
+        const double al = alpha_[a][f], U = uobj_[a][f];
+        const double gstar = d * base;
+        G_[a][f] = (1 - al) * gstar + al * mf * U;
+        uf_[a][f] = gstar / mf;
+        fprime_[a][f] = al * (mf * U - gstar) / dt;
+        dfac_[a][f] = (1 - al) * d * ef * dt / ha;  // dG / d(p_L - p_U)
+      } else {
+        G_[a][f] = d * base;
+        dfac_[a][f] = d * ef * dt / ha;
+      }
     }
     if (g_.periodic[a])  // face n is face 0
       detail::for_each_in_plane(g_, a, g_.n[a], [&](std::size_t idx) { dfac_[a][idx] = dfac_[a][idx - g_.n[a] * sa]; });

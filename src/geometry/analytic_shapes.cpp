@@ -92,6 +92,7 @@ class Cylinder final : public SolidShape {
       for (int j = 0; j < 3; ++j) m.inertia[3 * i + j] = (i == j ? it : 0.0) + (ia - it) * a_[i] * a_[j];
     return m;
   }
+  bool bounded() const override { return half_ > 0; }
   std::string describe() const override {
     std::ostringstream s;
     s << "cylinder, radius " << r_ << " m, axis (" << a_[0] << ", " << a_[1] << ", " << a_[2] << "), length ";
@@ -167,6 +168,7 @@ class Inverted final : public SolidShape {
   Vec<3> lower() const override { return s_->lower(); }
   Vec<3> upper() const override { return s_->upper(); }
   MassProperties mass_properties() const override { return {}; }
+  bool bounded() const override { return false; }
   std::string describe() const override { return s_->describe() + ", inverted (a container)"; }
 
  private:

@@ -37,7 +37,7 @@ class GasPointProbe final : public SeriesProbe<D> {
   void sample(double t, const ProbeInput<D>& in) override {
     const auto& gas = *in.gas;
     std::vector<double> row = {t, cell_.gather(gas.pressure()), cell_.gather(gas.density())};
-    for (int a = 0; a < D; ++a) row.push_back(face_[a].gather(gas.velocity(a)));
+    for (int a = 0; a < D; ++a) row.push_back(face_[a].gather(gas.fluid_velocity(a)));  // u_f (Eq. 16)
     row.push_back(cell_.gather(gas.void_fraction()));
     this->w_.row(row);
   }

@@ -13,6 +13,8 @@
 #include "ibdem/coupling/gas_particle_coupling.hpp"
 #include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/dem/dem_solver.hpp"
+#include "ibdem/ibm/immersed_boundary.hpp"
+#include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/probes/probe.hpp"
 #include "ibdem/scene/scene.hpp"
 
@@ -50,6 +52,15 @@ class Simulation {
   DemSolver<D>& dem() { return *dem_; }
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
   GasParticleCoupling<D>* coupling() { return coupling_ ? coupling_.get() : nullptr; }
+  std::vector<RigidBody<D>>& bodies() { return bodies_; }
+  const std::vector<RigidBody<D>>& bodies() const { return bodies_; }
+  ImmersedBoundary<D>* ibm() { return ibm_ ? ibm_.get() : nullptr; }
+  const PeriodicFrame<D>& frame() const { return frame_; }
+  // Simulated time since the end of set-up (s).
+  double time() const { return static_cast<double>(steps_) * dt_; }
+  double body_seconds() const { return body_seconds_; }
+  // 2-D slab depth ([domain] depth or the mean particle diameter).
+  double slab_depth() const { return depth_; }
   int dem_steps_per_gas_step() const { return sub_; }
   const GasRunStats& gas_stats() const { return gas_stats_; }
   const Scene& scene() const { return s_; }
@@ -63,10 +74,21 @@ class Simulation {
   int threads_ = 1;
   double dt_ = 0;
   void make_gas();
+  void make_bodies();
+  // Step 2 of the procedure, before each DEM step: prescribed bodies to
+  // their pose at t + dt; free bodies by Eqs. 28-29 with the last forces.
+  void move_bodies();
+  void dem_step();
 
   std::unique_ptr<DemSolver<D>> dem_;
   std::unique_ptr<GasSolver<D>> gas_;
   std::unique_ptr<GasParticleCoupling<D>> coupling_;
+  std::vector<RigidBody<D>> bodies_;
+  std::unique_ptr<ImmersedBoundary<D>> ibm_;
+  PeriodicFrame<D> frame_;
+  std::uint64_t steps_ = 0;
+  double body_seconds_ = 0;
+  double depth_ = 1;
   int sub_ = 1;
   GasRunStats gas_stats_;
   SetupReport setup_;

@@ -48,6 +48,10 @@ class GasParticleCoupling {
   const std::vector<Vec<D>>& particle_drag() const { return drag_; }
   std::array<std::vector<double>, D> gas_drag_field(const GasSolver<D>& gas) const;
 
+  // The bodies' solid fraction per cell (storage index space) for the real
+  // void fraction of Eq. 20; null: no bodies.
+  void set_solid_fraction(const std::vector<double>* alpha_cells) { alpha_ = alpha_cells; }
+
   // Cells where eps_e fell below the floor (heavily overlapping particles or
   // cells smaller than particles): counted, and held at the floor.
   std::size_t floored_cells() const { return floored_; }
@@ -57,7 +61,8 @@ class GasParticleCoupling {
   GasGrid<D> g_;
   double eps_floor_;
   std::vector<std::size_t> cells_;  // interior cells
-  std::vector<double> eps_;
+  std::vector<double> eps_, eps_real_;
+  const std::vector<double>* alpha_ = nullptr;
   std::vector<Stencil<D>> cell_w_;
   std::vector<std::array<Stencil<D>, D>> face_w_;
   std::vector<double> beta_;

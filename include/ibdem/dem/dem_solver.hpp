@@ -9,6 +9,8 @@
 #include "ibdem/dem/neighbor_list.hpp"
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/dem/walls.hpp"
+#include "ibdem/ibm/periodic_images.hpp"
+#include "ibdem/ibm/rigid_body.hpp"
 
 namespace ibdem {
 
@@ -37,6 +39,12 @@ class DemSolver {
 
   Particles<D>& particles() { return p_; }
   const Particles<D>& particles() const { return p_; }
+  // Large solid objects the particles touch (Hertz-Mindlin with the body's
+  // material and surface velocity, from the body's signed distance). The
+  // bodies' contact_force and contact_torque are set by every force
+  // evaluation. The vector must outlive the solver.
+  void attach_bodies(std::vector<RigidBody<D>>* bodies, const PeriodicFrame<D>& frame);
+
   // Extra force per particle (drag, later), by index; cleared by nobody.
   std::vector<Vec<D>>& external_force() { return f_ext_; }
 
@@ -68,6 +76,12 @@ class DemSolver {
                         const std::vector<contact::TangentialHistory<D>>& old_hist,
                         const std::vector<std::int64_t>& old_id);
   void check_state() const;
+  // Particles within the skin of each body; refreshed at every rebuild and
+  // whenever a body's surface has travelled half the skin since.
+  void find_body_candidates();
+  bool bodies_moved_far() const;
+  void body_contacts(std::uint32_t lo, std::uint32_t hi, int tid, double& worst, std::int64_t& wi, std::int64_t& wj);
+  void sum_body_forces(int nthreads);
 
   Particles<D> p_;
   MaterialTable mat_;
@@ -80,6 +94,12 @@ class DemSolver {
   std::vector<contact::TangentialHistory<D>> hist_;                 // per listed pair
   std::vector<std::vector<contact::TangentialHistory<D>>> wall_hist_;  // per wall, per particle
   std::vector<Vec<D>> f_ext_;
+  std::vector<RigidBody<D>>* bodies_ = nullptr;
+  PeriodicFrame<D> frame_;
+  std::vector<std::vector<contact::TangentialHistory<D>>> body_hist_;  // per body, per particle
+  std::vector<std::vector<std::uint32_t>> body_cand_;                 // per body, sorted particle indices
+  std::vector<Vec<D>> body_cand_pos_;                                  // body centre at the last search
+  std::vector<double> body_cand_angle_;                                // and its rotation (angle or trace)
   std::vector<std::uint32_t> index_of_id_;
   struct Deferred {
     std::uint32_t j;
@@ -90,6 +110,8 @@ class DemSolver {
     std::vector<Deferred> deferred;
     double worst = 0, max_disp2 = 0, check = 0;
     std::int64_t worst_i = -1, worst_j = -1;
+    std::vector<Vec<D>> body_f;
+    std::vector<Spin<D>> body_t;
   };
   std::vector<ThreadScratch> scratch_;
   DemTimings tm_;

@@ -82,9 +82,21 @@ class GasSolver {
   std::array<std::vector<double>, D>& drag_source() { return S_; }
   const std::array<std::vector<double>, D>& drag_coefficient() const { return B_; }
   const std::array<std::vector<double>, D>& drag_source() const { return S_; }
-  // Immersed-boundary input (empty: no body).
+  // Immersed boundary: allocates the arrays below (otherwise empty: no body).
+  void enable_immersed_boundary();
+  bool has_immersed_boundary() const { return !alpha_[0].empty(); }
+  // Input per face of each component, every storage index (ghosts and
+  // face n of periodic axes included): alpha (Eqs. 15, 25-27) and the
+  // component of U_obj (Eq. 17).
   std::array<std::vector<double>, D>& face_alpha() { return alpha_; }
   std::array<std::vector<double>, D>& face_object_velocity() { return uobj_; }
+  const std::array<std::vector<double>, D>& face_alpha() const { return alpha_; }
+  const std::array<std::vector<double>, D>& face_object_velocity() const { return uobj_; }
+  // Output at the solved faces: the virtual force f' of the last step (N/m^3,
+  // Eqs. 23-24) and the fluid's own velocity u_f (Eq. 16).
+  const std::vector<double>& virtual_force(int a) const { return fprime_[a]; }
+  // The velocity the particles feel: u_f with a body, u without.
+  const std::vector<double>& fluid_velocity(int a) const { return alpha_[0].empty() ? u_[a] : uf_[a]; }
 
   // Steps 4-8 of the procedure: advances the gas by dt to the void
   // fractions eps_e (interior cells). Throws RunError on non-finite values
@@ -143,7 +155,7 @@ class GasSolver {
   double k_ = 0, rho0_ = 0;
 
   std::vector<double> p_, rho_, eps_, eps_old_, mass_, mass_old_, resid_, pstar_;
-  std::array<std::vector<double>, D> u_, G_, Gn_, H_, B_, S_, alpha_, uobj_, gradp_, divtau_, dfac_;
+  std::array<std::vector<double>, D> u_, G_, Gn_, H_, B_, S_, alpha_, uobj_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;
   std::vector<int> ordinal_;  // storage index -> unknown number (periodic images too), -1 outside

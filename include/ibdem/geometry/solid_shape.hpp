@@ -33,6 +33,9 @@ class SolidShape {
   virtual Vec<3> upper() const = 0;
   // Volume properties of the solid; volume 0 if unbounded (an inverted shape).
   virtual MassProperties mass_properties() const = 0;
+  // False if the solid extends to infinity (an inverted shape, an infinite
+  // cylinder): such a solid has no periodic images and no mass.
+  virtual bool bounded() const { return true; }
   // One line: "sphere r = ...", "STL file.stl, 1280 triangles", ...
   virtual std::string describe() const = 0;
 };

@@ -10,6 +10,8 @@
 
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/ibm/periodic_images.hpp"
+#include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/scene/scene.hpp"
 
 namespace ibdem {
@@ -37,6 +39,8 @@ template <int D>
 struct ProbeInput {
   const Particles<D>& particles;
   const GasSolver<D>* gas = nullptr;  // null in vacuum
+  const std::vector<RigidBody<D>>* bodies = nullptr;  // null without bodies
+  const PeriodicFrame<D>* frame = nullptr;
 };
 
 template <int D>
@@ -64,5 +68,11 @@ std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std:
 // The probes that measure the gas (gas_point, pressure_drop, gas_mass).
 template <int D>
 std::vector<std::unique_ptr<Probe<D>>> make_gas_probes(const Scene& s, const GasSolver<D>& gas);
+
+// The probes of bodies (body, annulus_void_fraction, residence_index).
+// depth: the 2-D slab depth (annulus volumes); lower/upper: the domain.
+template <int D>
+std::vector<std::unique_ptr<Probe<D>>> make_body_probes(const Scene& s, const std::vector<RigidBody<D>>& bodies,
+                                                        double depth);
 
 }  // namespace ibdem
