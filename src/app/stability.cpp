@@ -8,6 +8,9 @@
 #include "ibdem/dem/insertion.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/time_step.hpp"
+#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/geometry/mesh_shape.hpp"
+#include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -80,7 +83,9 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     v = std::max(v, std::sqrt(sp.velocity[0] * sp.velocity[0] + sp.velocity[1] * sp.velocity[1] +
                               sp.velocity[2] * sp.velocity[2]));
   v = std::max(v, 0.1);
-  auto pair_limit = [&](std::size_t a, int mat_b, double rb, const std::string& what) {
+  auto pair_limit = [&](std::size_t a, int mat_b, double rb, const std::string& what, double v_extra = 0.0,
+                        const std::string& suffix = "") {
+    const double v_imp = v + v_extra;
     const MaterialSpec& ma = s.materials[s.species[a].material];
     const MaterialSpec& mb = s.materials[mat_b];
     const ContactSpec* c = s.contact(s.species[a].material, mat_b);
@@ -93,10 +98,11 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
       m_eff = m1 * m2 / (m1 + m2);
       r_eff = rmin[a] * rb / (rmin[a] + rb);
     }
-    const double tc = hertz_contact_time(m_eff, r_eff, pp.e_star, v);
+    const double tc = hertz_contact_time(m_eff, r_eff, pp.e_star, v_imp);
     std::ostringstream d;
-    d << "Hertz contact time / 20 of " << what << " at " << v << " m/s (t_c = " << tc << " s)";
-    StepLimit l{"dem_hertz_" + ma.name + "_" + mb.name + (rb > 0 ? "" : "_wall"), tc / 20.0, dt, false, d.str()};
+    d << "Hertz contact time / 20 of " << what << " at " << v_imp << " m/s (t_c = " << tc << " s)";
+    StepLimit l{"dem_hertz_" + ma.name + "_" + mb.name + (suffix.empty() ? (rb > 0 ? "" : "_wall") : suffix), tc / 20.0,
+                dt, false, d.str()};
     if (l.violated()) warnings.push_back("time step " + num(dt) + " s gives fewer than 20 steps per " + what + " contact");
     out.push_back(l);
   };
@@ -107,8 +113,66 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     if (s.wall_material >= 0)
       pair_limit(a, s.wall_material, 0.0, s.materials[s.species[a].material].name + "-wall");
   }
+  // Bodies: particle-body contacts at the impact speed plus the body's
+  // fastest surface speed; with gas, the body's travel per gas step
+  // against the cell, and cells per body diameter.
+  for (const auto& b : s.bodies) {
+    const BodyExtent e = body_extent(s, b);
+    for (std::size_t a = 0; a < s.species.size(); ++a)
+      pair_limit(a, b.material, 0.0, s.materials[s.species[a].material].name + "-body " + b.name, e.surface_speed,
+                 "_body_" + b.name);
+    if (s.gas) body_gas_limits(s, dt, b, e, out, warnings);
+  }
   if (s.gas) gas_limits(s, dt, rmin, out, warnings);
   return out;
+}
+
+BodyExtent body_extent(const Scene& s, const BodySpec& b) {
+  BodyExtent e;
+  std::shared_ptr<const SolidShape> shape;
+  if (b.shape_type.empty())
+    shape = make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"));
+  else
+    shape = make_body_shape(s, b, 1.0);
+  const Vec<3> lo = shape->lower(), hi = shape->upper();
+  double reach = 0, size = 1e300;
+  for (int k = 0; k < s.dimensions; ++k) {
+    const double ext = hi[k] - lo[k];
+    if (ext < 1e29) {
+      size = std::min(size, ext);
+      reach += std::pow(std::max(std::abs(hi[k]), std::abs(lo[k])), 2);
+    }
+  }
+  e.size = size < 1e299 ? size : 0.0;
+  reach = std::sqrt(reach);
+  if (b.motion == "sinusoidal") e.surface_speed = 2 * M_PI * b.frequency * b.amplitude;  // Eqs. 30, 33
+  if (b.motion == "rotating") e.surface_speed = std::abs(b.angular_velocity) * reach;
+  if (b.motion == "free") e.surface_speed = 1.0;  // not known before the run: 1 m/s assumed
+  return e;
+}
+
+void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const BodyExtent& e, std::vector<StepLimit>& out,
+                     std::vector<std::string>& warnings) {
+  const double dt = gas_substeps(s, dem_dt) * dem_dt;
+  double h_min = 1e300, h_max = 0;
+  for (int a = 0; a < s.dimensions; ++a) {
+    const double h = (s.upper[a] - s.lower[a]) / s.gas->cells[a];
+    h_min = std::min(h_min, h);
+    h_max = std::max(h_max, h);
+  }
+  if (e.surface_speed > 0 && b.motion != "free") {
+    // The solid fraction is re-evaluated once per gas step: a surface that
+    // jumps more than a cell leaves gas behind inside it (hard), more than
+    // a tenth of a cell smears the virtual force (soft, below).
+    std::ostringstream d;
+    d << "body " << b.name << " moves at up to " << e.surface_speed << " m/s: one cell (" << h_min
+      << " m) per gas step";
+    out.push_back({"gas_body_travel_" + b.name, h_min / e.surface_speed, dt, true, d.str()});
+  }
+  if (e.size > 0 && e.size / h_max < 10)
+    warnings.push_back("[[bodies]] \"" + b.name + "\": " + num(e.size / h_max) + " gas cells across the body (" +
+                       num(e.size) + " m); the solid fraction of Eqs. 25-27 represents its area to 1 % from 10 cells "
+                       "per diameter (docs/ibm.md)");
 }
 
 void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits) {

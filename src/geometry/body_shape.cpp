@@ -1,5 +1,8 @@
 #include "ibdem/geometry/body_shape.hpp"
 
+#include "ibdem/geometry/distance_grid.hpp"
+#include "ibdem/geometry/mesh_shape.hpp"
+#include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -13,8 +16,14 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     shape = make_cylinder(b.radius, axis, b.length);
   else if (b.shape_type == "box")
     shape = make_box({{b.half_extents[0], b.half_extents[1], b.half_extents[2]}});
-  else
-    throw InputError(s.file + ": [[bodies]] \"" + b.name + "\": STL surfaces are read by the geometry pipeline (pending)");
+  else {
+    // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
+    // distance cache of 40 nodes either side of the surface for the
+    // per-step particle queries (the exact tree answers outside it).
+    const double scale = stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units");
+    std::shared_ptr<const SolidShape> exact = make_stl_shape(b.surface, scale);
+    shape = make_distance_grid(exact, spacing, 40 * spacing, s.dimensions);
+  }
   if (b.invert) shape = make_inverted(std::move(shape));
   return shape;
 }

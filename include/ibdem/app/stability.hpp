@@ -41,4 +41,13 @@ int gas_substeps(const Scene& s, double dem_dt);
 void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& min_radius, std::vector<StepLimit>& out,
                 std::vector<std::string>& warnings);
 
+// What the limits need to know of a body: its smallest extent (m, 0 if
+// unbounded) and its fastest surface speed (m/s) under its motion law.
+struct BodyExtent {
+  double size = 0, surface_speed = 0;
+};
+BodyExtent body_extent(const Scene& s, const BodySpec& b);
+void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const BodyExtent& e, std::vector<StepLimit>& out,
+                     std::vector<std::string>& warnings);
+
 }  // namespace ibdem
