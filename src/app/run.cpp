@@ -125,7 +125,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   auto write_frame = [&](double t) {
     const auto t0 = Clock::now();
     frames->write_particles(t, dem.particles());
-    if (gas) frames->write_gas(t, *gas);
+    if (gas) frames->write_gas(t, *gas, sim.ibm() ? &sim.ibm()->cell_alpha() : nullptr);
+    if (!sim.bodies().empty()) frames->write_bodies(t, sim.bodies());
     next_frame += s.output.interval;
     while (next_frame <= t) next_frame += s.output.interval;
     output_seconds += std::chrono::duration<double>(Clock::now() - t0).count();

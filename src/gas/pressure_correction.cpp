@@ -75,6 +75,7 @@ long GasSolver<D>::correct_pressure() {
     // and by at least a factor 100.
     const double target = 0.01 * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
     L.solver.setTolerance(std::clamp(target / bnorm, 1e-14, 1e-2));
+    Eigen::setNbThreads(s_.threads);  // Eigen's own OpenMP: the run's --threads, not every core
     L.solver.compute(L.A);
     const bool first = stats_.iterations == 0;
     if (first)

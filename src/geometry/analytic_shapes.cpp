@@ -42,6 +42,30 @@ class Sphere final : public SolidShape {
     m.inertia = {i, 0, 0, 0, i, 0, 0, 0, i};
     return m;
   }
+  void surface_mesh(std::vector<Vec<3>>& P, std::vector<std::array<int, 3>>& T, int res) const override {
+    P.clear();
+    T.clear();
+    const int nu = std::max(8, res), nv = std::max(4, res / 2);
+    P.push_back({{0, 0, -r_}});
+    for (int j = 1; j < nv; ++j) {
+      const double th = kPi * j / nv - 0.5 * kPi;
+      for (int i = 0; i < nu; ++i) {
+        const double ph = 2 * kPi * i / nu;
+        P.push_back({{r_ * std::cos(th) * std::cos(ph), r_ * std::cos(th) * std::sin(ph), r_ * std::sin(th)}});
+      }
+    }
+    P.push_back({{0, 0, r_}});
+    const int top = static_cast<int>(P.size()) - 1;
+    auto ring = [&](int j, int i) { return 1 + (j - 1) * nu + (i % nu); };
+    for (int i = 0; i < nu; ++i) {
+      T.push_back({0, ring(1, i + 1), ring(1, i)});
+      T.push_back({top, ring(nv - 1, i), ring(nv - 1, i + 1)});
+      for (int j = 1; j + 1 < nv; ++j) {
+        T.push_back({ring(j, i), ring(j, i + 1), ring(j + 1, i + 1)});
+        T.push_back({ring(j, i), ring(j + 1, i + 1), ring(j + 1, i)});
+      }
+    }
+  }
   std::string describe() const override {
     std::ostringstream s;
     s << "sphere, radius " << r_ << " m";
@@ -93,6 +117,29 @@ class Cylinder final : public SolidShape {
     return m;
   }
   bool bounded() const override { return half_ > 0; }
+  void surface_mesh(std::vector<Vec<3>>& P, std::vector<std::array<int, 3>>& T, int res) const override {
+    P.clear();
+    T.clear();
+    const int n = std::max(8, res);
+    const double h = half_ > 0 ? half_ : 10 * r_;  // an infinite cylinder is drawn 20 r long
+    const Vec<3> e1 = any_normal(a_), e2 = cross(a_, e1);
+    for (int side = 0; side < 2; ++side) {
+      const double z = side ? h : -h;
+      P.push_back(a_ * z);  // cap centre
+      for (int i = 0; i < n; ++i) {
+        const double ph = 2 * kPi * i / n;
+        P.push_back(a_ * z + (e1 * std::cos(ph) + e2 * std::sin(ph)) * r_);
+      }
+    }
+    const int c0 = 0, c1 = n + 1;
+    for (int i = 0; i < n; ++i) {
+      const int a0 = 1 + i, a1 = 1 + (i + 1) % n, b0 = c1 + 1 + i, b1 = c1 + 1 + (i + 1) % n;
+      T.push_back({c0, a1, a0});
+      T.push_back({c1, b0, b1});
+      T.push_back({a0, a1, b1});
+      T.push_back({a0, b1, b0});
+    }
+  }
   std::string describe() const override {
     std::ostringstream s;
     s << "cylinder, radius " << r_ << " m, axis (" << a_[0] << ", " << a_[1] << ", " << a_[2] << "), length ";
@@ -137,6 +184,16 @@ class Box final : public SolidShape {
     if (n) *n = out * (1 / l);
     return l;
   }
+  void surface_mesh(std::vector<Vec<3>>& P, std::vector<std::array<int, 3>>& T, int) const override {
+    P.clear();
+    T.clear();
+    for (int i = 0; i < 8; ++i) P.push_back({{(i & 1) ? h_[0] : -h_[0], (i & 2) ? h_[1] : -h_[1], (i & 4) ? h_[2] : -h_[2]}});
+    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& f : q) {
+      T.push_back({f[0], f[1], f[2]});
+      T.push_back({f[0], f[2], f[3]});
+    }
+  }
   Vec<3> lower() const override { return -h_; }
   Vec<3> upper() const override { return h_; }
   MassProperties mass_properties() const override {
@@ -169,6 +226,10 @@ class Inverted final : public SolidShape {
   Vec<3> upper() const override { return s_->upper(); }
   MassProperties mass_properties() const override { return {}; }
   bool bounded() const override { return false; }
+  void surface_mesh(std::vector<Vec<3>>& P, std::vector<std::array<int, 3>>& T, int res) const override {
+    s_->surface_mesh(P, T, res);
+    for (auto& t : T) std::swap(t[1], t[2]);  // outward from the solid outside
+  }
   std::string describe() const override { return s_->describe() + ", inverted (a container)"; }
 
  private:

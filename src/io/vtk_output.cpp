@@ -1,6 +1,9 @@
 #include "ibdem/io/vtk_output.hpp"
 
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkXMLImageDataWriter.h>
@@ -85,7 +88,7 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
 }
 
 template <int D>
-void FrameSeries::write_gas(double t, const GasSolver<D>& gas) {
+void FrameSeries::write_gas(double t, const GasSolver<D>& gas, const std::vector<double>* alpha) {
   const auto& g = gas.grid();
   vtkNew<vtkImageData> img;
   int dims[3] = {1, 1, 1};
@@ -108,7 +111,7 @@ void FrameSeries::write_gas(double t, const GasSolver<D>& gas) {
     img->GetCellData()->AddArray(a);
   };
   scalar("void_fraction", &gas.void_fraction());
-  scalar("alpha", nullptr);  // no immersed bodies yet
+  scalar("alpha", alpha);  // Eqs. 25-27 (0 without bodies)
   scalar("pressure", &gas.pressure());
   scalar("density", &gas.density());
   vtkNew<vtkDoubleArray> vel;
@@ -125,6 +128,68 @@ void FrameSeries::write_gas(double t, const GasSolver<D>& gas) {
   vtkNew<vtkXMLImageDataWriter> wr;
   wr->SetInputData(img);
   add_frame(wr, t, "gas", 1, gas_frames_++);
+}
+
+template <int D>
+void FrameSeries::write_bodies(double t, const std::vector<RigidBody<D>>& bodies) {
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> cells;
+  vtkNew<vtkDoubleArray> vel;
+  vel->SetName("velocity");
+  vel->SetNumberOfComponents(3);
+  vtkNew<vtkIntArray> index;
+  index->SetName("body");
+  std::vector<Vec<3>> P;
+  std::vector<std::array<int, 3>> T;
+  auto add_point = [&](const RigidBody<D>& b, int bi, const Vec<3>& y) {
+    const Vec<3> x = b.to_world(y);
+    Vec<D> xd;
+    for (int k = 0; k < D; ++k) xd[k] = x[k];
+    const Vec<D> v = b.point_velocity(xd);
+    double vv[3] = {0, 0, 0};
+    for (int k = 0; k < D; ++k) vv[k] = v[k];
+    vel->InsertNextTuple(vv);
+    index->InsertNextValue(bi);
+    return pts->InsertNextPoint(x[0], x[1], D == 2 ? 0.0 : x[2]);
+  };
+  for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
+    const RigidBody<D>& b = bodies[bi];
+    b.shape().surface_mesh(P, T, 128);
+    if (D == 3) {
+      const vtkIdType first = pts->GetNumberOfPoints();
+      for (const auto& y : P) add_point(b, static_cast<int>(bi), y);
+      for (const auto& tri : T) {
+        const vtkIdType ids[3] = {first + tri[0], first + tri[1], first + tri[2]};
+        cells->InsertNextCell(3, ids);
+      }
+    } else {
+      // The section by z = 0: one segment per triangle that the plane cuts.
+      for (const auto& tri : T) {
+        Vec<3> cut[2];
+        int nc = 0;
+        for (int e = 0; e < 3 && nc < 2; ++e) {
+          const Vec<3>& p = P[tri[e]];
+          const Vec<3>& q = P[tri[(e + 1) % 3]];
+          if ((p[2] < 0) != (q[2] < 0)) {
+            const double f = p[2] / (p[2] - q[2]);
+            cut[nc++] = p + (q - p) * f;
+          }
+        }
+        if (nc < 2) continue;
+        const vtkIdType ids[2] = {add_point(b, static_cast<int>(bi), cut[0]), add_point(b, static_cast<int>(bi), cut[1])};
+        cells->InsertNextCell(2, ids);
+      }
+    }
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  if (D == 3) poly->SetPolys(cells); else poly->SetLines(cells);
+  poly->GetPointData()->AddArray(vel);
+  poly->GetPointData()->AddArray(index);
+  vtkNew<vtkXMLPolyDataWriter> wr;
+  wr->SetInputData(poly);
+  add_frame(wr, t, "bodies", 2, body_frames_++);
 }
 
 void FrameSeries::add_frame(vtkXMLWriter* wr, double t, const std::string& group, int part, std::size_t k) {
@@ -156,7 +221,9 @@ void FrameSeries::write_pvd() const {
 
 template void FrameSeries::write_particles<2>(double, const Particles<2>&);
 template void FrameSeries::write_particles<3>(double, const Particles<3>&);
-template void FrameSeries::write_gas<2>(double, const GasSolver<2>&);
-template void FrameSeries::write_gas<3>(double, const GasSolver<3>&);
+template void FrameSeries::write_gas<2>(double, const GasSolver<2>&, const std::vector<double>*);
+template void FrameSeries::write_gas<3>(double, const GasSolver<3>&, const std::vector<double>*);
+template void FrameSeries::write_bodies<2>(double, const std::vector<RigidBody<2>>&);
+template void FrameSeries::write_bodies<3>(double, const std::vector<RigidBody<3>>&);
 
 }  // namespace ibdem

@@ -24,7 +24,8 @@ struct CylinderFlowResult {
 };
 
 inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, double t_end_convective, int threads,
-                                        double length_d = 30, double height_d = 20, double upstream_d = 8) {
+                                        double cfl = 0.25, double length_d = 30, double height_d = 20,
+                                        double upstream_d = 8) {
   const double D = 2e-3, U = 0.3, rho = 101325.0 * 0.0288 / (8.314472 * 293.0);
   const double h = D / cells_per_diameter;
   std::array<int, 2> n{static_cast<int>(std::lround(length_d * cells_per_diameter)),
@@ -33,13 +34,14 @@ inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, doubl
   GasGrid<2> grid(n, {0.0, 0.0}, {n[0] * h, n[1] * h}, {false, false}, depth);
   GasSettings s;
   s.viscosity = rho * U * D / re;
-  s.dt = 0.25 * h / U;  // convective CFL 0.25 in the free stream, ~0.4 beside the cylinder
+  s.dt = cfl * h / U;  // convective CFL in the free stream (about 1.5 x that beside the cylinder)
   s.tolerance = 1e-7;
   s.max_iterations = 20;
   s.threads = threads;
   std::array<GasBoundary, 4> bc{};
   bc[0].type = GasFace::MassInflow;
   bc[0].velocity = U;
+  bc[0].ramp_time = 2 * D / U;  // a smooth start: an impulsive one overshoots CFL 1 beside the cylinder
   bc[1].type = GasFace::Outflow;
   bc[2].type = bc[3].type = GasFace::Slip;
   GasSolver<2> gas(grid, s, bc);

@@ -10,6 +10,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ibdem/util/vec.hpp"
 
@@ -33,6 +34,13 @@ class SolidShape {
   virtual Vec<3> upper() const = 0;
   // Volume properties of the solid; volume 0 if unbounded (an inverted shape).
   virtual MassProperties mass_properties() const = 0;
+  // A triangulation of the surface for display (body frame, outward);
+  // `resolution`: segments around a curved shape. Empty if unknown.
+  virtual void surface_mesh(std::vector<Vec<3>>& points, std::vector<std::array<int, 3>>& triangles,
+                            int resolution = 64) const {
+    points.clear();
+    triangles.clear();
+  }
   // False if the solid extends to infinity (an inverted shape, an infinite
   // cylinder): such a solid has no periodic images and no mass.
   virtual bool bounded() const { return true; }

@@ -100,6 +100,14 @@ class RigidBody {
     }
     return y;
   }
+  // World position of a body-frame point (3 components; in 2-D the z of
+  // the point is kept).
+  Vec<3> to_world(const Vec<3>& y) const {
+    const Vec<3> r = y - c_;
+    Vec<3> x{{0, 0, y[2]}};
+    for (int k = 0; k < D; ++k) x[k] = X_[k] + R_[3 * k] * r[0] + R_[3 * k + 1] * r[1] + R_[3 * k + 2] * r[2];
+    return x;
+  }
   Vec<D> to_world_direction(const Vec<3>& a) const {
     Vec<D> out;
     for (int k = 0; k < D; ++k) out[k] = R_[3 * k] * a[0] + R_[3 * k + 1] * a[1] + R_[3 * k + 2] * a[2];

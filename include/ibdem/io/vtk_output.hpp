@@ -2,7 +2,7 @@
 // Output for ParaView: particles as VTK XML unstructured grids (.vtu) and
 // the gas as image data (.vti, cell data), binary appended and
 // zlib-compressed, in frames/, listed with their times in series.pvd
-// (particles part 0, gas part 1). The .pvd is rewritten after every frame,
+// (particles part 0, gas part 1, bodies .vtp part 2). The .pvd is rewritten after every frame,
 // so a run that stops early still leaves a readable series.
 #include <string>
 #include <utility>
@@ -10,6 +10,7 @@
 
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/ibm/rigid_body.hpp"
 
 class vtkXMLWriter;
 
@@ -23,8 +24,14 @@ class FrameSeries {
   void write_particles(double t, const Particles<D>& p);
   // Writes frames/gas_<k>.vti: void_fraction, alpha, pressure, density and
   // velocity (face values averaged to the cell centre) per cell.
+  // alpha: the bodies' solid fraction per cell (Eqs. 25-27), or null.
   template <int D>
-  void write_gas(double t, const GasSolver<D>& gas);
+  void write_gas(double t, const GasSolver<D>& gas, const std::vector<double>* alpha = nullptr);
+  // Writes frames/bodies_<k>.vtp: every body's surface at its pose (3-D),
+  // or its section by z = 0 as lines (2-D), with the surface velocity and
+  // a body index per point.
+  template <int D>
+  void write_bodies(double t, const std::vector<RigidBody<D>>& bodies);
   std::size_t frames() const { return particle_frames_; }
 
  private:
@@ -39,7 +46,7 @@ class FrameSeries {
   void write_pvd() const;
   std::string dir_;
   std::vector<Entry> entries_;
-  std::size_t particle_frames_ = 0, gas_frames_ = 0;
+  std::size_t particle_frames_ = 0, gas_frames_ = 0, body_frames_ = 0;
 };
 
 }  // namespace ibdem
