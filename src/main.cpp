@@ -1,12 +1,15 @@
 // ibdem: the command line (interface.md "Command line").
 #include <csignal>
 #include <cstdlib>
+#include <iomanip>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "ibdem/app/run.hpp"
+#include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
 #include "ibdem/util/error.hpp"
@@ -91,6 +94,54 @@ int cmd_check(const std::vector<std::string>& a) {
   return ibdem::kExitDone;
 }
 
+// The STL pipeline's report (stl_surface.hpp); exit 0 if the surface can
+// bound an immersed body, else the problems as bad input (exit 2).
+int cmd_geometry(const std::vector<std::string>& a) {
+  std::string file, units = "m";
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == "--units") {
+      if (i + 1 >= a.size()) bad_option("--units needs a value (m or mm)");
+      units = a[++i];
+    } else if (!a[i].empty() && a[i][0] == '-') bad_option("geometry: unknown option " + a[i]);
+    else if (file.empty()) file = a[i];
+    else bad_option("geometry: more than one file given (" + file + ", " + a[i] + ")");
+  }
+  if (file.empty()) bad_option("geometry: no STL file given");
+  const double scale = ibdem::stl_unit_scale(units, "--units");
+  const ibdem::SurfaceReport r = ibdem::inspect_stl(file, scale);
+  const auto point = [](const ibdem::Vec<3>& p) {
+    std::ostringstream s;
+    s << std::setprecision(6) << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+    return s.str();
+  };
+  std::ostream& o = std::cout;
+  o << std::setprecision(6);
+  o << file << ": " << r.format << " STL, units " << units << " (x " << r.scale << " to m)\n"
+    << "  triangles read       " << r.triangles_read << "\n"
+    << "  vertices             " << r.vertices << " (" << r.duplicate_vertices_merged << " duplicates merged)\n"
+    << "  triangles kept       " << r.triangles << " (" << r.degenerate_faces_dropped << " degenerate, "
+    << r.duplicate_faces_dropped << " duplicate dropped; " << r.faces_reoriented << " reoriented)\n"
+    << "  bounding box         " << point(r.lower) << " .. " << point(r.upper) << " m\n"
+    << "  area                 " << r.area << " m^2\n"
+    << "  enclosed volume      " << r.mass.volume << " m^3\n"
+    << "  centroid             " << point(r.mass.centroid) << " m\n"
+    << "  inertia about the centroid at unit density (kg m^2 per kg/m^3):\n";
+  for (int i = 0; i < 3; ++i) {
+    o << "    ";
+    for (int j = 0; j < 3; ++j) o << std::setw(14) << r.mass.inertia[3 * i + j];
+    o << "\n";
+  }
+  o << "  components           " << r.components << "\n"
+    << "  border edges         " << r.border_edges << "\n"
+    << "  non-manifold         " << r.non_manifold_edges << " edges, " << r.non_manifold_vertices << " vertices\n"
+    << "  self-intersections   " << r.self_intersections << " pairs of triangles\n";
+  for (const auto& n : r.notes) o << "  note: " << n << "\n";
+  for (const auto& p : r.problems) o << "  problem: " << p << "\n";
+  if (!r.usable()) throw ibdem::InputError(ibdem::problems_message(r));
+  o << "ibdem: " << file << " is a closed surface; usable as an immersed body\n";
+  return ibdem::kExitDone;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,7 +163,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (cmd == "run") return cmd_run(rest);
     if (cmd == "check") return cmd_check(rest);
-    if (cmd == "render" || cmd == "geometry" || cmd == "study")
+    if (cmd == "geometry") return cmd_geometry(rest);
+    if (cmd == "render" || cmd == "study")
       throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
     bad_option("unknown command '" + cmd + "'");
   } catch (const ibdem::InputError& e) {

@@ -1,14 +1,14 @@
 // Bad scene input: each class of mistake gives exit code 2 and a message
 // naming the file, the line, the key and what would be right. Runs the
 // real binary, as a user would.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "ibdem_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,21 +41,6 @@ count = 20
 diameter = 100e-6
 )";
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result ibdem(const std::string& args) {
-  const std::string cmd = std::string(IBDEM_BINARY) + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) out.append(buf, n);
-  const int st = pclose(f);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-
 std::string write_scene(const std::string& name, const std::string& text) {
   fs::create_directories("scene_errors");
   const std::string path = "scene_errors/" + name + ".toml";
@@ -73,7 +58,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 void expect_error(const std::string& name, const std::string& text, std::initializer_list<std::string> fragments,
                   const std::string& command = "check") {
   const std::string path = write_scene(name, text);
-  const Result r = ibdem(command + " " + path);
+  const CommandResult r = run_ibdem(command + " " + path);
   INFO(r.out);
   CHECK(r.code == 2);
   CHECK(r.out.find(path) != std::string::npos);
@@ -84,10 +69,10 @@ void expect_error(const std::string& name, const std::string& text, std::initial
 
 TEST_CASE("a valid scene checks and runs", "[unit][scene]") {
   const std::string path = write_scene("valid", kBase);
-  const Result c = ibdem("check " + path);
+  const CommandResult c = run_ibdem("check " + path);
   INFO(c.out);
   CHECK(c.code == 0);
-  const Result r = ibdem("run " + path + " --out scene_errors/valid_run --quiet --threads 1");
+  const CommandResult r = run_ibdem("run " + path + " --out scene_errors/valid_run --quiet --threads 1");
   INFO(r.out);
   CHECK(r.code == 0);
   CHECK(fs::exists("scene_errors/valid_run/report.json"));
@@ -122,7 +107,7 @@ TEST_CASE("value out of range", "[unit][scene]") {
 TEST_CASE("missing file", "[unit][scene]") {
   expect_error("missing_file", replace(kBase, "count = 20\ndiameter = 100e-6", "file = \"no_such.csv\""),
                {"file", "file not found", "no_such.csv"});
-  const Result r = ibdem("check scene_errors/does_not_exist.toml");
+  const CommandResult r = run_ibdem("check scene_errors/does_not_exist.toml");
   CHECK(r.code == 2);
   CHECK(r.out.find("does_not_exist.toml") != std::string::npos);
 }
@@ -177,23 +162,23 @@ TEST_CASE("invalid TOML and missing required keys", "[unit][scene]") {
 }
 
 TEST_CASE("command-line errors exit with 2", "[unit][cli]") {
-  CHECK(ibdem("frobnicate").code == 2);
-  CHECK(ibdem("run").code == 2);
+  CHECK(run_ibdem("frobnicate").code == 2);
+  CHECK(run_ibdem("run").code == 2);
   const std::string path = write_scene("cli", kBase);
-  CHECK(ibdem("run " + path + " --threads zero").code == 2);
-  CHECK(ibdem("run " + path + " --bogus").code == 2);
-  const Result v = ibdem("--version");
+  CHECK(run_ibdem("run " + path + " --threads zero").code == 2);
+  CHECK(run_ibdem("run " + path + " --bogus").code == 2);
+  const CommandResult v = run_ibdem("--version");
   CHECK(v.code == 0);
   CHECK(v.out.find("VTK 9.1") != std::string::npos);
-  CHECK(ibdem("--help").code == 0);
-  CHECK(ibdem("--help-scene").out.find("youngs_modulus") != std::string::npos);
+  CHECK(run_ibdem("--help").code == 0);
+  CHECK(run_ibdem("--help-scene").out.find("youngs_modulus") != std::string::npos);
 }
 
 TEST_CASE("docs/scene-reference.md is the schema as ibdem prints it", "[unit][scene][docs]") {
   std::ifstream in(IBDEM_SOURCE_DIR "/docs/scene-reference.md");
   std::stringstream doc;
   doc << in.rdbuf();
-  const Result r = ibdem("--help-scene");
+  const CommandResult r = run_ibdem("--help-scene");
   INFO("regenerate with: build/ibdem --help-scene > docs/scene-reference.md");
   CHECK(r.out == doc.str());
 }

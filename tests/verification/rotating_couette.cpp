@@ -1,0 +1,93 @@
+// A rotating body and a container: circular Couette flow between an inner
+// cylinder turning at omega (motion "rotating", U_obj of Eq. 17) and a
+// fixed outer cylinder (an inverted shape). Steady laminar solution
+// (Landau & Lifshitz, Fluid Mechanics, section 18):
+//   u_theta(r) = omega R1^2 (R2^2 / r - r) / (R2^2 - R1^2),
+//   torque per length on the inner cylinder T = -4 pi mu omega R1^2 R2^2 / (R2^2 - R1^2).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "ibdem/ibm/immersed_boundary.hpp"
+
+using namespace ibdem;
+
+namespace {
+struct CouetteResult {
+  double torque_ratio, velocity_error;  // torque / exact; rms of (u - exact) / (omega R1) in the gap
+};
+CouetteResult couette(int cells_per_r1) {
+  const double R1 = 2e-3, R2 = 4e-3, omega = 5.0, depth = 1e-3;
+  const double h = R1 / cells_per_r1, L = 2 * R2 + 8 * h;
+  const int n = static_cast<int>(std::lround(L / h));
+  GasGrid<2> grid({n, n}, {0.0, 0.0}, {n * h, n * h}, {false, false}, depth);
+  GasSettings s;
+  s.viscosity = 1e-3;  // Re = omega R1^2 / nu = 0.024: laminar, and a short spin-up time
+  const double rho = s.molar_mass * s.pressure / (GasSolver<2>::kGasConstant * s.temperature);
+  s.dt = 0.5 * h * h * rho / (4 * 4.0 / 3.0 * s.viscosity);
+  s.tolerance = 1e-9;
+  s.max_iterations = 30;
+  std::array<GasBoundary, 4> bc{};
+  GasSolver<2> gas(grid, s, bc);
+  const Vec<2> c{{0.5 * n * h, 0.5 * n * h}};
+  BodyMotion spin;
+  spin.kind = BodyMotion::Kind::Rotating;
+  spin.angular_velocity = omega;
+  std::vector<RigidBody<2>> bodies;
+  bodies.emplace_back("inner", std::shared_ptr<const SolidShape>(make_cylinder(R1, {{0, 0, 1}}, 0)), spin, 0, c, depth);
+  bodies.emplace_back("outer", std::shared_ptr<const SolidShape>(make_inverted(make_cylinder(R2, {{0, 0, 1}}, 0))),
+                      BodyMotion{}, 0, c, depth);
+  ImmersedBoundary<2> ibm(grid, {n * h, n * h}, 1);
+  ibm.update(bodies, gas);
+  gas.initialize(std::vector<double>(grid.total, 1.0));
+  const double nu = s.viscosity / rho;
+  const long steps = std::lround(8 * (R2 - R1) * (R2 - R1) / nu / s.dt);  // 8 viscous times across the gap
+  const std::vector<double> eps(grid.total, 1.0);
+  for (long k = 1; k <= steps; ++k) {
+    bodies[0].set_time(k * s.dt);
+    ibm.update(bodies, gas);
+    gas.step(eps);
+  }
+  ibm.collect_forces(bodies, gas);
+  const double exact_T = -4 * M_PI * s.viscosity * omega * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1) * depth;
+  double e2 = 0;
+  int m = 0;
+  for (std::size_t k : grid.interior()) {
+    const auto i = grid.coords(k);
+    // x-faces: u_x = -u_theta sin(theta)
+    const double x = grid.face_position(0, i[0]) - c[0], y = grid.cell_center(1, i[1]) - c[1];
+    const double r = std::hypot(x, y);
+    if (r < R1 + 2 * h || r > R2 - 2 * h) continue;  // the gap, clear of the smeared surfaces
+    const double ut = omega * R1 * R1 * (R2 * R2 / r - r) / (R2 * R2 - R1 * R1);
+    const double d = gas.velocity(0)[k] - (-ut * y / r);
+    e2 += d * d;
+    ++m;
+  }
+  return {bodies[0].gas_torque / exact_T, std::sqrt(e2 / m) / (omega * R1)};
+}
+}  // namespace
+
+TEST_CASE("circular Couette flow between a rotating cylinder and a container", "[ibm]") {
+  std::printf("R1/h  torque/exact  rms velocity error / (omega R1)\n");
+  double prev = 0, t5 = 0;
+  for (int q : {5, 10}) {
+    const CouetteResult r = couette(q);
+    if (q == 5) t5 = r.torque_ratio;
+    if (q == 10) {
+      // First order in h: the Richardson extrapolation 2 T(h/2) - T(h) must
+      // land on the exact torque (within 1 %, twice what the two grids' own
+      // scatter about a straight line could explain).
+      const double extrapolated = 2 * r.torque_ratio - t5;
+      std::printf("Richardson-extrapolated torque / exact: %.4f\n", extrapolated);
+      CHECK(extrapolated == Approx(1.0).margin(0.01));
+    }
+    std::printf("%4d  %.4f        %.4f\n", q, r.torque_ratio, r.velocity_error);
+    // The diffuse surfaces (width ~0.3 h) shift the effective radii by a
+    // fraction of h: first order in h. Tolerances from the measured
+    // convergence: 10 % at R1/h = 5, 5 % at 10; errors must fall.
+    CHECK(r.torque_ratio == Approx(1.0).margin(q == 5 ? 0.10 : 0.05));
+    CHECK(r.velocity_error < (q == 5 ? 0.05 : 0.025));
+    if (prev > 0) CHECK(r.velocity_error < prev);
+    prev = r.velocity_error;
+  }
+}

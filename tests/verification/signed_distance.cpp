@@ -1,0 +1,389 @@
+// Signed distance to triangle surfaces and the narrow-band distance grid,
+// against the analytic sphere and cylinder (solid_shape.hpp). Numbers in
+// docs/geometry.md; run with -s to print the tables.
+//
+// Sign convention (Eq. 25 of the paper, solid_shape.hpp): distance > 0 in
+// the fluid, outside the solid; the normal points out of the solid.
+#include <catch2/catch.hpp>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "ibdem/geometry/distance_grid.hpp"
+#include "ibdem/geometry/mesh_shape.hpp"
+#include "ibdem/geometry/solid_shape.hpp"
+#include "ibdem/geometry/triangle_surface.hpp"
+
+using namespace ibdem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// UV sphere: N segments around z, N/2 stacks, vertices on the sphere.
+TriangleSurface uv_sphere(double r, int n) {
+  TriangleSurface s;
+  const int stacks = n / 2;
+  s.vertices.push_back({{0, 0, r}});
+  for (int i = 1; i < stacks; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double th = kPi * i / stacks, ph = 2 * kPi * j / n;
+      s.vertices.push_back({{r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th)}});
+    }
+  s.vertices.push_back({{0, 0, -r}});
+  const int south = static_cast<int>(s.vertices.size()) - 1;
+  auto ring = [n](int i, int j) { return 1 + (i - 1) * n + (j % n); };
+  for (int j = 0; j < n; ++j) {
+    s.triangles.push_back({0, ring(1, j), ring(1, j + 1)});
+    for (int i = 1; i + 1 < stacks; ++i) {
+      s.triangles.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
+      s.triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    }
+    s.triangles.push_back({ring(stacks - 1, j), south, ring(stacks - 1, j + 1)});
+  }
+  return s;
+}
+
+// Cylinder along z, centred, N segments, caps as fans around their centres.
+TriangleSurface cylinder(double r, double length, int n) {
+  TriangleSurface s;
+  const double h = 0.5 * length;
+  for (int j = 0; j < n; ++j) {
+    const double ph = 2 * kPi * j / n;
+    s.vertices.push_back({{r * std::cos(ph), r * std::sin(ph), -h}});
+    s.vertices.push_back({{r * std::cos(ph), r * std::sin(ph), h}});
+  }
+  s.vertices.push_back({{0, 0, -h}});
+  s.vertices.push_back({{0, 0, h}});
+  const int bottom = 2 * n, top = 2 * n + 1;
+  for (int j = 0; j < n; ++j) {
+    const int b0 = 2 * j, t0 = 2 * j + 1, b1 = 2 * ((j + 1) % n), t1 = b1 + 1;
+    s.triangles.push_back({b0, b1, t1});
+    s.triangles.push_back({b0, t1, t0});
+    s.triangles.push_back({top, t0, t1});
+    s.triangles.push_back({bottom, b1, b0});
+  }
+  return s;
+}
+
+// Points x with |analytic distance| <= band, uniform in the grown box.
+std::vector<Vec<3>> points_near(const SolidShape& shape, double band, int count, unsigned seed, bool plane = false) {
+  std::mt19937_64 rng(seed);
+  const Vec<3> lo = shape.lower(), hi = shape.upper();
+  std::vector<Vec<3>> out;
+  while (static_cast<int>(out.size()) < count) {
+    Vec<3> x;
+    for (int k = 0; k < 3; ++k) x[k] = std::uniform_real_distribution<double>(lo[k] - band, hi[k] + band)(rng);
+    if (plane) x[2] = 0;
+    if (std::abs(shape.distance(x, nullptr)) <= band) out.push_back(x);
+  }
+  return out;
+}
+
+// Points on the surface where the ray casting is hardest: every vertex,
+// every edge midpoint, every triangle centroid.
+std::vector<Vec<3>> surface_features(const TriangleSurface& s) {
+  std::vector<Vec<3>> p = s.vertices;
+  for (const auto& t : s.triangles) {
+    const Vec<3> &a = s.vertices[t[0]], &b = s.vertices[t[1]], &c = s.vertices[t[2]];
+    p.push_back((a + b) * 0.5);
+    p.push_back((b + c) * 0.5);
+    p.push_back((c + a) * 0.5);
+    p.push_back((a + b + c) * (1.0 / 3));
+  }
+  return p;
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+struct Tessellation {
+  const char* name;
+  std::function<TriangleSurface(int)> mesh;
+  std::shared_ptr<const SolidShape> exact;
+  double radius;
+  // Bound on max error / chord error r (1 - cos(pi/N)) (see below).
+  double chord_factor;
+};
+
+std::vector<Tessellation> tessellations() {
+  const double r = 1e-3;
+  // UV sphere: the farthest point of a latitude-longitude quad from the
+  // sphere is its centre, r (1 - cos^2(pi/N)) ~ 2 r (1 - cos(pi/N)): factor
+  // 2, and 2.05 for the O(1/N^2) rest. Cylinder: the chords of the circle
+  // are the only approximation: factor 1 (1.001 for round-off).
+  return {{"sphere", [r](int n) { return uv_sphere(r, n); }, make_sphere(r), r, 2.05},
+          {"cylinder", [r](int n) { return cylinder(r, 4 * r, n); }, make_cylinder(r, {{0, 0, 1}}, 4 * r), r, 1.001}};
+}
+
+const int kSegments[] = {16, 32, 64, 128, 256};
+
+// The grid against its exact shape at points in the band: the largest
+// errors of distance and normal where the grid answers, and how many points
+// it left to the exact shape although they lie inside band - bound (where
+// the interpolant cannot reach past the band edge).
+struct BandErrors {
+  double distance = 0, normal = 0;
+  std::size_t missed = 0;
+};
+
+BandErrors band_errors(const DistanceGrid& grid, const SolidShape& exact, const std::vector<Vec<3>>& points,
+                       double bound) {
+  BandErrors e;
+  for (const Vec<3>& x : points) {
+    double d;
+    Vec<3> n, ne;
+    const double truth = exact.distance(x, &ne);
+    if (grid.lookup(x, &d, &n) != DistanceGrid::Lookup::interpolated) {
+      e.missed += std::abs(truth) < grid.stats().band - bound;
+      continue;
+    }
+    e.distance = std::max(e.distance, std::abs(d - truth));
+    e.normal = std::max(e.normal, norm(n - ne));
+    if (grid.stats().dimensions == 2) CHECK(n[2] == 0.0);
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("Distance to a tessellated sphere and cylinder: second order in the segment size", "[distance]") {
+  for (const Tessellation& t : tessellations()) {
+    const auto points = points_near(*t.exact, 0.1 * t.radius, 3000, 7);
+    std::printf("\n%s, r = %g m, %zu points with |d| <= 0.1 r:\n%8s %10s %12s %14s %8s\n", t.name, t.radius,
+                points.size(), "N", "triangles", "max error", "error/chord", "order");
+    double previous = 0;
+    for (int n : kSegments) {
+      const TriangleSurface s = t.mesh(n);
+      const auto mesh = make_mesh_shape(s, t.name);
+      double worst = 0;
+      for (const Vec<3>& x : points) worst = std::max(worst, std::abs(mesh->distance(x, nullptr) - t.exact->distance(x, nullptr)));
+      const double chord = t.radius * (1 - std::cos(kPi / n));
+      const double order = previous > 0 ? std::log2(previous / worst) : 0;
+      std::printf("%8d %10zu %12.4e %14.4f %8.3f\n", n, s.triangles.size(), worst, worst / chord, order);
+      CHECK(worst <= t.chord_factor * chord);
+      // Second order: the error is the chord's sagitta, ~ r (pi/N)^2 / 2;
+      // 1.9 leaves room for the random points missing the worst place.
+      if (previous > 0 && n >= 64) CHECK(order >= 1.9);
+      previous = worst;
+    }
+  }
+}
+
+TEST_CASE("The sign is right everywhere, including next to edges and vertices", "[distance][sign]") {
+  // The tessellations are convex and contain the origin, so on the ray from
+  // the origin through a surface point p, (1 + e) p is outside and (1 - e) p
+  // inside for any e > 0: exact expectations for Side_of_triangle_mesh at
+  // vertices (up to N triangles meet at a cap centre), edges and faces.
+  for (const Tessellation& t : tessellations()) {
+    const TriangleSurface s = t.mesh(64);
+    const auto mesh = make_mesh_shape(s, t.name);
+    std::size_t checked = 0, wrong = 0;
+    for (const Vec<3>& p : surface_features(s)) {
+      Vec<3> n;
+      const double d0 = mesh->distance(p, &n);
+      CHECK(std::abs(d0) <= 1e-15);  // on the surface (rounding of the midpoints)
+      CHECK(norm(n) == Approx(1.0).epsilon(1e-12));
+      for (double e : {1e-3, 1e-6, 1e-9, 1e-12}) {
+        const double out = mesh->distance(p * (1 + e), nullptr), in = mesh->distance(p * (1 - e), nullptr);
+        wrong += !(out > 0) + !(in < 0);
+        // At most the distance to p itself, up to the rounding of (1 + e) p
+        // to doubles (a few ulp of |p|: 1e-18 m at 1 mm).
+        CHECK(std::abs(out) <= e * norm(p) + 8 * DBL_EPSILON * norm(p));
+        checked += 2;
+      }
+    }
+    std::printf("\n%s, N = 64: %zu points next to vertices, edges and faces, %zu with the wrong sign\n", t.name,
+                checked, wrong);
+    CHECK(wrong == 0);
+    // Random points farther from the analytic surface than the chord error
+    // are on the same side of both.
+    const double chord = t.radius * (1 - std::cos(kPi / 64));
+    std::size_t disagree = 0, far = 0;
+    for (const Vec<3>& x : points_near(*t.exact, 0.05 * t.radius, 5000, 11)) {
+      const double exact = t.exact->distance(x, nullptr);
+      if (std::abs(exact) <= t.chord_factor * chord) continue;
+      ++far;
+      disagree += (mesh->distance(x, nullptr) > 0) != (exact > 0);
+    }
+    CHECK(far > 1000);
+    CHECK(disagree == 0);
+  }
+}
+
+TEST_CASE("Normals of the tessellated surface point outward", "[distance][normal]") {
+  // The nearest point lies on a triangle whose normal differs from the
+  // radial (or cylinder) normal by at most its angular half-diagonal,
+  // ~ sqrt(2) pi / N; at edges and vertices (x - c) / |x - c| lies between
+  // the faces' normals. Bound: 2 pi / N.
+  for (const Tessellation& t : tessellations()) {
+    const int n = 64;
+    const auto mesh = make_mesh_shape(t.mesh(n), t.name);
+    double worst = 0;
+    for (const Vec<3>& x : points_near(*t.exact, 0.1 * t.radius, 2000, 13)) {
+      Vec<3> nm, ne;
+      const double d = t.exact->distance(x, &ne);
+      if (std::abs(d) < 0.02 * t.radius) continue;  // away from the facets' own scale
+      mesh->distance(x, &nm);
+      CHECK(norm(nm) == Approx(1.0).epsilon(1e-12));
+      worst = std::max(worst, norm(nm - ne));
+    }
+    std::printf("\n%s, N = %d: largest |n_mesh - n_exact| %.4f (bound 2 pi / N = %.4f)\n", t.name, n, worst,
+                2 * kPi / n);
+    CHECK(worst <= 2 * kPi / n);
+  }
+}
+
+TEST_CASE("Volume and inertia of the tessellations converge to the analytic ones", "[mass]") {
+  // Inscribed tessellations lose volume ~ (pi/N)^2 (the area of a polygon
+  // inscribed in a circle is (N/2pi) sin(2pi/N) of it): second order, and
+  // the inertia alike. Signed-tetrahedra sums: surface_mass_properties.
+  for (const Tessellation& t : tessellations()) {
+    const MassProperties exact = t.exact->mass_properties();
+    std::printf("\n%s mass properties (analytic V = %.6e m^3, Ixx = %.6e, Izz = %.6e):\n%8s %12s %12s %12s %8s\n",
+                t.name, exact.volume, exact.inertia[0], exact.inertia[8], "N", "dV/V", "dIxx/Ixx", "dIzz/Izz",
+                "order");
+    double previous = 0;
+    for (int n : kSegments) {
+      const MassProperties m = surface_mass_properties(t.mesh(n));
+      const double ev = relative(m.volume, exact.volume), ex = relative(m.inertia[0], exact.inertia[0]),
+                   ez = relative(m.inertia[8], exact.inertia[8]);
+      const double order = previous > 0 ? std::log2(previous / ev) : 0;
+      std::printf("%8d %12.4e %12.4e %12.4e %8.3f\n", n, ev, ex, ez, order);
+      // A tessellation inside the solid has less volume. The cylinder loses
+      // 1 - (N/2pi) sin(2pi/N) ~ (2/3) pi^2/N^2, the UV sphere (measured)
+      // 1.6 pi^2/N^2: 2 pi^2/N^2 bounds both; the inertia (measured up to
+      // 2.5 pi^2/N^2) within 4 pi^2/N^2.
+      CHECK(m.volume < exact.volume);
+      CHECK(ev <= 2 * kPi * kPi / (n * n));
+      CHECK(ex <= 4 * kPi * kPi / (n * n));
+      CHECK(ez <= 4 * kPi * kPi / (n * n));
+      if (previous > 0) CHECK(order == Approx(2.0).margin(0.05));  // smooth error: the order is sharp
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(m.centroid[k]) <= 1e-15);  // symmetric
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (i != j) CHECK(std::abs(m.inertia[3 * i + j]) <= 1e-12 * exact.inertia[0]);
+      previous = ev;
+    }
+  }
+}
+
+TEST_CASE("Distance grid against an analytic sphere: second order inside the band, exact outside", "[grid]") {
+  // Trilinear interpolation of a smooth f errs by at most
+  // (h^2/8)(max|f_xx| + max|f_yy| + max|f_zz|) in a cell (one 1-D linear
+  // error of h^2/8 max|f''| per axis; interpolation does not amplify). For
+  // the distance to a sphere, |f_kk| <= 1/rho (the Hessian is (1 - n n^T) /
+  // rho), rho >= r - band - sqrt(3) h in any cell of the band: bound
+  // 3 h^2 kappa / 8 with kappa = 1/(r - band - sqrt(3) h), plus the float
+  // storage, 6e-8 |d|. The interpolated gradient is a difference quotient
+  // per axis, each within sqrt(3) h of x: |n_grid - n| <= 3 h kappa.
+  const double r = 1e-3, band = 0.2 * r;
+  auto sphere = std::shared_ptr<const SolidShape>(make_sphere(r));
+  const auto inside_band = points_near(*sphere, band, 4000, 17);
+  std::printf("\ngrid over sphere r = %g m, band %g m, %zu points in the band:\n%10s %12s %12s %8s %12s %12s %8s %10s %8s\n",
+              r, band, inside_band.size(), "h", "max error", "bound", "ratio", "normal err", "bound", "order", "MB",
+              "build s");
+  double previous = 0;
+  for (double h : {r / 10, r / 20, r / 40}) {
+    const DistanceGrid grid(sphere, h, band, 3);
+    const double kappa = 1 / (r - band - std::sqrt(3.0) * h);
+    const double bound = 3 * h * h * kappa / 8 + 6e-8 * band, nbound = 3 * h * kappa;
+    const BandErrors e = band_errors(grid, *sphere, inside_band, bound);
+    const double worst = e.distance, nworst = e.normal;
+    const double order = previous > 0 ? std::log2(previous / worst) : 0;
+    std::printf("%10.3e %12.4e %12.4e %8.3f %12.4e %12.4e %8.3f %10.3f %8.3f\n", h, worst, bound, worst / bound, nworst,
+                nbound, order, grid.stats().bytes / 1048576.0, grid.stats().build_seconds);
+    CHECK(e.missed == 0);  // the whole band is served by the grid
+    CHECK(worst <= bound);
+    CHECK(nworst <= nbound);
+    if (previous > 0) CHECK(order >= 1.8);
+    previous = worst;
+
+    // Outside the band and outside the grid: the exact shape's answer, bit
+    // for bit (distance and normal).
+    std::mt19937_64 rng(19);
+    std::uniform_real_distribution<double> u(-3 * r, 3 * r);
+    std::size_t outside = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec<3> x{{u(rng), u(rng), u(rng)}};
+      Vec<3> n, ne;
+      const double exact = sphere->distance(x, &ne);
+      if (std::abs(exact) <= band * 1.01) continue;
+      ++outside;
+      double d;
+      CHECK(grid.lookup(x, &d, nullptr) != DistanceGrid::Lookup::interpolated);
+      CHECK(grid.distance(x, &n) == exact);
+      CHECK((n[0] == ne[0] && n[1] == ne[1] && n[2] == ne[2]));
+    }
+    CHECK(outside > 2000);
+  }
+}
+
+TEST_CASE("Distance grid in 2-D on z = 0: the tube of the paper", "[grid][2d]") {
+  // The tube (geometry/tube_d5mm.stl, 256 segments) cut by z = 0 is a
+  // 256-gon; its exact distance has kinks where the nearest facet changes:
+  // the gradient turns by theta = 2 pi / 256 there. Bilinear error per cell:
+  // smooth part 2 h^2 kappa / 8, kappa = 1/(r - band - sqrt(2) h), plus for
+  // a kink (h/4) theta per axis (the 1-D linear interpolation error of a
+  // function whose slope jumps by theta is at most h theta / 4).
+  const double r = 2.5e-3, band = 1e-4;
+  auto tube = std::shared_ptr<const SolidShape>(make_stl_shape(std::string(IBDEM_SOURCE_DIR) + "/geometry/tube_d5mm.stl", 1.0));
+  const double theta = 2 * kPi / 256;
+  const auto in_band = points_near(*tube, band, 3000, 23, true);
+  std::printf("\n2-D grid over %s, band %g m, %zu points on z = 0 in the band:\n%10s %12s %12s %8s %12s %10s %8s\n",
+              tube->describe().c_str(), band, in_band.size(), "h", "max error", "bound", "ratio", "normal err", "MB",
+              "build s");
+  for (double h : {2e-5, 1e-5, 5e-6}) {
+    const DistanceGrid grid(tube, h, band, 2);
+    const double kappa = 1 / (r - band - std::sqrt(2.0) * h);
+    const double bound = 2 * h * h * kappa / 8 + 2 * (h / 4) * theta + 6e-8 * band;
+    const BandErrors e = band_errors(grid, *tube, in_band, bound);
+    const double worst = e.distance, nworst = e.normal;
+    std::printf("%10.3e %12.4e %12.4e %8.3f %12.4e %10.3f %8.3f\n", h, worst, bound, worst / bound, nworst,
+                grid.stats().bytes / 1048576.0, grid.stats().build_seconds);
+    CHECK(e.missed == 0);
+    CHECK(worst <= bound);
+    // The exact normal itself jumps by theta at a kink, and the smooth part
+    // of the gradient errs by 2 sqrt(2) h kappa (as in 3-D, two axes).
+    CHECK(nworst <= theta + 2 * std::sqrt(2.0) * h * kappa);
+    // Off the plane, the exact answer.
+    for (std::size_t i = 0; i < 200; ++i) {
+      const Vec<3> x{{in_band[i][0], in_band[i][1], 1e-4}};
+      double d;
+      CHECK(grid.lookup(x, &d, nullptr) == DistanceGrid::Lookup::outside);
+      CHECK(grid.distance(x, nullptr) == tube->distance(x, nullptr));
+    }
+  }
+  // The smooth case: an infinite analytic cylinder (a prism along z), where
+  // only the smooth bound applies.
+  auto disc = std::shared_ptr<const SolidShape>(make_cylinder(r, {{0, 0, 1}}, 0));
+  const double h = 1e-5;
+  const DistanceGrid grid(disc, h, band, 2);
+  const double bound = 2 * h * h / (8 * (r - band - std::sqrt(2.0) * h)) + 6e-8 * band;
+  double worst = 0;
+  for (const Vec<3>& x : points_near(*disc, 0.9 * band, 3000, 29, true)) {
+    double d;
+    REQUIRE(grid.lookup(x, &d, nullptr) == DistanceGrid::Lookup::interpolated);
+    worst = std::max(worst, std::abs(d - disc->distance(x, nullptr)));
+  }
+  std::printf("2-D grid over an analytic cylinder, h = %g m: max error %.4e, bound %.4e (ratio %.3f)\n", h, worst,
+              bound, worst / bound);
+  CHECK(worst <= bound);
+  std::printf("%s\n", grid.describe().c_str());
+}
+
+TEST_CASE("Concurrent queries give the serial answers", "[distance][threads]") {
+  // OpenMP threads share one shape: the CGAL trees are built up front, so
+  // the queries only read (mesh_shape.hpp).
+  const auto mesh = make_mesh_shape(uv_sphere(1e-3, 64), "sphere");
+  const auto sphere = make_sphere(1e-3);
+  const auto points = points_near(*sphere, 1e-4, 4000, 31);
+  std::vector<double> serial(points.size()), parallel(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) serial[i] = mesh->distance(points[i], nullptr);
+#pragma omp parallel for num_threads(2)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(points.size()); ++i)
+    parallel[i] = mesh->distance(points[i], nullptr);
+  CHECK(serial == parallel);
+}
