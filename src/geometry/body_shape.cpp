@@ -18,11 +18,15 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     shape = make_box({{b.half_extents[0], b.half_extents[1], b.half_extents[2]}});
   else {
     // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
-    // distance cache of 40 nodes either side of the surface for the
-    // per-step particle queries (the exact tree answers outside it).
+    // distance cache for the per-step particle queries (the exact tree
+    // answers outside it). 2-D: 40 nodes either side at `spacing`; 3-D,
+    // where nodes cost a cube: 2.5 x coarser, 12 nodes either side (the
+    // contact band r + skin is 1.3 r; the error ~ h^2 curvature / 8).
     const double scale = stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units");
     std::shared_ptr<const SolidShape> exact = make_stl_shape(b.surface, scale);
-    shape = make_distance_grid(exact, spacing, 40 * spacing, s.dimensions);
+    const double h = s.dimensions == 2 ? spacing : 2.5 * spacing;
+    const double band = s.dimensions == 2 ? 40 * h : 12 * h;
+    shape = make_distance_grid(exact, h, band, s.dimensions);
   }
   if (b.invert) shape = make_inverted(std::move(shape));
   return shape;

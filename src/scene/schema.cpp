@@ -167,7 +167,7 @@ std::vector<TableSpec> build() {
       {"type", T::String, "-", "", any, {"sphere", "cylinder", "box"}, "shape"},
       {"radius", T::Number, "m", "", positive, {}, "radius", "", {"sphere", "cylinder"}},
       {"axis", T::NumberArray, "-", "[0.0, 0.0, 1.0]", any, {}, "cylinder axis", "", {"cylinder"}},
-      {"length", T::Number, "m", "", positive, {}, "cylinder length", "", {"cylinder"}},
+      {"length", T::Number, "m", "0.0", non_negative, {}, "cylinder length; 0: infinite (a 2-D disc)", "", {"cylinder"}},
       {"half_extents", T::NumberArray, "m", "", any, {}, "box half extents", "", {"box"}},
   }});
   s.push_back({"bodies[].motion", "Prescribed or free motion.", {

@@ -271,3 +271,175 @@ interval = 1e-4
   CHECK(fs::exists("run_outputs/gas/frames/gas_000002.vti"));
   CHECK(slurp("run_outputs/gas/series.pvd").find("group=\"gas\"") != std::string::npos);
 }
+
+TEST_CASE("a scene with bodies: body probes, annulus, residence, body frames, report", "[unit][run][ibm]") {
+  fs::create_directories("run_outputs");
+  std::ofstream("run_outputs/bodies.toml") << R"([scene]
+name = "bodies"
+dimensions = 2
+end_time = 2e-3
+
+[domain]
+lower = [0.0, 0.0]
+upper = [0.004, 0.004]
+periodic = ["x"]
+gravity = [0.0, -9.81]
+depth = 200e-6
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[materials.steel]
+density = 7900.0
+youngs_modulus = 210e9
+poisson_ratio = 0.29
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[contacts]]
+pair = ["glass", "steel"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 120
+diameter = 200e-6
+insert = { lower = [0.0, 0.0], upper = [0.004, 0.004] }
+velocity = [0.0, -0.3]
+
+[gas]
+cells = [20, 20]
+time_step = 5e-5
+
+[gas.boundaries]
+y_lower = { type = "mass_inflow", velocity = 0.05 }
+y_upper = { type = "outflow" }
+
+[[bodies]]
+name = "tube"
+material = "steel"
+shape = { type = "cylinder", radius = 0.6e-3, axis = [0.0, 0.0, 1.0], length = 0.0 }
+position = [0.002, 0.0015]
+motion = { type = "sinusoidal", direction = [1.0, 0.0], amplitude = 0.2e-3, frequency = 250.0 }
+
+[output]
+interval = 1e-3
+
+[[probes]]
+name = "tube"
+type = "body"
+body = "tube"
+interval = 2e-4
+
+[[probes]]
+name = "annulus"
+type = "annulus_void_fraction"
+body = "tube"
+thickness = 0.4e-3
+split = "left_right"
+interval = 2e-4
+
+[[probes]]
+name = "residence"
+type = "residence_index"
+body = "tube"
+thickness = 0.4e-3
+interval = 0.0
+)";
+  const std::string cmd = std::string(IBDEM_BINARY) +
+                          " run run_outputs/bodies.toml --out run_outputs/bodies --quiet > run_outputs/bodies_log.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string r = slurp("run_outputs/bodies/report.json");
+  for (const char* key : {"\"bodies\": [", "\"force_gas\":", "\"force_contact\":", "\"I\":", "\"t_mean\":",
+                          "\"left_mean\":", "\"right_mean\":", "\"dem_hertz_glass_steel_body_tube\"",
+                          "\"gas_body_travel_tube\""})
+    CHECK(r.find(key) != std::string::npos);
+  std::ifstream body("run_outputs/bodies/probes/tube.csv");
+  std::string line;
+  std::getline(body, line);
+  CHECK(line == "t,x,y,vx,vy,omega_z,force_gas_x,force_gas_y,force_contact_x,force_contact_y,torque_gas_z,torque_contact_z");
+  // The tube follows x = x0 + A sin(2 pi f t) (Eq. 30) in the probe.
+  int rows = 0;
+  double worst = 0;
+  while (std::getline(body, line)) {
+    std::stringstream ss(line);
+    double t, x;
+    char comma;
+    ss >> t >> comma >> x;
+    worst = std::max(worst, std::abs(x - (0.002 + 0.2e-3 * std::sin(2 * M_PI * 250.0 * t))));
+    ++rows;
+  }
+  CHECK(rows == 11);
+  CHECK(worst < 1e-12);
+  std::ifstream an("run_outputs/bodies/probes/annulus.csv");
+  std::getline(an, line);
+  CHECK(line == "t,left,right,body_x,body_y");
+  // Body sections in the series for ParaView.
+  CHECK(fs::exists("run_outputs/bodies/frames/bodies_000000.vtp"));
+  CHECK(fs::exists("run_outputs/bodies/frames/bodies_000002.vtp"));
+  CHECK(slurp("run_outputs/bodies/series.pvd").find("bodies_000002.vtp") != std::string::npos);
+}
+
+TEST_CASE("a vacuum scene with a moving body builds no gas", "[unit][run][ibm]") {
+  fs::create_directories("run_outputs");
+  std::ofstream("run_outputs/box.toml") << R"([scene]
+name = "box"
+dimensions = 2
+end_time = 1e-3
+
+[domain]
+lower = [-0.003, -0.003]
+upper = [0.003, 0.003]
+gravity = [0.0, -9.81]
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 60
+diameter = 200e-6
+insert = { lower = [-0.0015, -0.0015], upper = [0.0015, 0.0015] }
+
+[[bodies]]
+name = "box"
+material = "glass"
+shape = { type = "box", half_extents = [0.002, 0.002, 0.001] }
+invert = true
+position = [0.0, 0.0]
+motion = { type = "sinusoidal", direction = [0.0, 1.0], amplitude = 0.2e-3, frequency = 55.0 }
+
+[output]
+interval = 0.0
+
+[[probes]]
+name = "box"
+type = "body"
+body = "box"
+interval = 1e-4
+)";
+  const std::string cmd = std::string(IBDEM_BINARY) +
+                          " run run_outputs/box.toml --out run_outputs/box --quiet > run_outputs/box_log.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string r = slurp("run_outputs/box/report.json");
+  CHECK(r.find("\"gas_time_step\": null") != std::string::npos);
+  CHECK(r.find("\"gas_phases\"") == std::string::npos);
+  CHECK(r.find("\"bodies\": [") != std::string::npos);
+  // The container holds the particles: none left it.
+  CHECK(r.find("\"status\": \"completed\"") != std::string::npos);
+}
