@@ -195,8 +195,8 @@ int Simulation<D>::advance() {
   using Clock = std::chrono::steady_clock;
   for (int k = 0; k < sub_; ++k) dem_step();  // 1-2. particles and bodies, the gas's force held
   auto& p = dem_->particles();
+  if (ibm_) ibm_->update(bodies_, *gas_);          // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27), timed by the IBM
   auto t0 = Clock::now();
-  if (ibm_) ibm_->update(bodies_, *gas_);          // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27)
   const auto& eps = coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
   coupling_->deposit_drag(p, *gas_);             //    drag coefficients (Eqs. 5, 11)
   auto t1 = Clock::now();

@@ -20,12 +20,13 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
     // distance cache for the per-step particle queries (the exact tree
     // answers outside it). 2-D: 40 nodes either side at `spacing`; 3-D,
-    // where nodes cost a cube: 2.5 x coarser, 12 nodes either side (the
-    // contact band r + skin is 1.3 r; the error ~ h^2 curvature / 8).
+    // where nodes cost a cube: 5 x coarser (half the smallest radius: the
+    // error ~ 3 h^2 curvature / 8 is 0.06 % of r at the paper's pipe) and 6
+    // nodes either side (3 r: the contact band is r + skin = 1.3 r).
     const double scale = stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units");
     std::shared_ptr<const SolidShape> exact = make_stl_shape(b.surface, scale);
-    const double h = s.dimensions == 2 ? spacing : 2.5 * spacing;
-    const double band = s.dimensions == 2 ? 40 * h : 12 * h;
+    const double h = s.dimensions == 2 ? spacing : 5 * spacing;
+    const double band = s.dimensions == 2 ? 40 * h : 6 * h;
     shape = make_distance_grid(exact, h, band, s.dimensions);
   }
   if (b.invert) shape = make_inverted(std::move(shape));

@@ -27,7 +27,7 @@ ImmersedBoundary<D>::ImmersedBoundary(const GasGrid<D>& grid, std::array<double,
 
 template <int D>
 double ImmersedBoundary<D>::distance(const std::vector<RigidBody<D>>& bodies, const Vec<D>& x_in, Vec<D>* n,
-                                     int* owner) const {
+                                     int* owner, Which which) const {
   const Vec<D> x = frame_.wrap(x_in);  // periodic axes: into the domain
   const double band = kSolidFractionBand * d_cell_;
   double best = 1e300;
@@ -35,6 +35,7 @@ double ImmersedBoundary<D>::distance(const std::vector<RigidBody<D>>& bodies, co
   Vec<D> bn = Vec<D>::zero();
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody<D>& body = bodies[b];
+    if ((which == Which::Fixed && body.moves()) || (which == Which::Moving && !body.moves())) continue;
     Vec<D> lo, hi;
     body.world_bounds(lo, hi);
     auto near_box = [&](const Vec<D>& y) {
@@ -73,9 +74,9 @@ double ImmersedBoundary<D>::distance(const std::vector<RigidBody<D>>& bodies, co
 
 template <int D>
 void ImmersedBoundary<D>::evaluate(const std::vector<RigidBody<D>>& bodies, const Vec<D>& x, int comp, double& alpha,
-                                   double& uobj, int& owner) const {
+                                   double& uobj, int& owner, Which which) const {
   Vec<D> n;
-  const double d = distance(bodies, x, &n, &owner);
+  const double d = distance(bodies, x, &n, &owner, which);
   if (owner < 0 || d > kSolidFractionBand * d_cell_) {
     alpha = 0;
     uobj = 0;
@@ -104,7 +105,7 @@ void ImmersedBoundary<D>::evaluate(const std::vector<RigidBody<D>>& bodies, cons
       qq /= S;
     }
     const double hs = d_cell_ / S;
-    const double w = std::clamp(0.5 - distance(bodies, y, nullptr, nullptr) / hs, 0.0, 1.0);
+    const double w = std::clamp(0.5 - distance(bodies, y, nullptr, nullptr, which) / hs, 0.0, 1.0);
     wsum += w;
     usum += w * body.point_velocity(body.center() + frame_.delta(y, body.center()))[comp];
   }
@@ -120,6 +121,17 @@ void ImmersedBoundary<D>::update(const std::vector<RigidBody<D>>& bodies, GasSol
   auto& A = gas.face_alpha();
   auto& U = gas.face_object_velocity();
   const std::ptrdiff_t T = static_cast<std::ptrdiff_t>(g_.total);
+  // Bodies that never move are evaluated once into the fixed layer; each
+  // update evaluates the moving ones and keeps, at each location, the body
+  // with the larger alpha.
+  const bool first = !evaluated_;
+  if (first) {
+    fixed_cell_.assign(g_.total, 0.0);
+    for (int a = 0; a < D; ++a) {
+      fixed_face_[a].assign(g_.total, 0.0);
+      fixed_owner_[a].assign(g_.total, -1);
+    }
+  }
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::ptrdiff_t k = 0; k < T; ++k) {
     const auto i = g_.coords(static_cast<std::size_t>(k));
@@ -127,15 +139,35 @@ void ImmersedBoundary<D>::update(const std::vector<RigidBody<D>>& bodies, GasSol
     for (int a = 0; a < D; ++a) xc[a] = g_.cell_center(a, i[a]);
     double al, u;
     int who;
-    evaluate(bodies, xc, -1, al, u, who);
-    cell_alpha_[k] = al;
+    if (first) {
+      evaluate(bodies, xc, -1, al, u, who, Which::Fixed);
+      fixed_cell_[k] = al;
+      for (int a = 0; a < D; ++a) {
+        Vec<D> xf = xc;
+        xf[a] = g_.face_position(a, i[a]);
+        evaluate(bodies, xf, a, al, u, who, Which::Fixed);
+        fixed_face_[a][k] = al;
+        fixed_owner_[a][k] = who;
+      }
+    }
+    cell_alpha_[k] = fixed_cell_[k];
+    for (int a = 0; a < D; ++a) {
+      A[a][k] = fixed_face_[a][k];
+      U[a][k] = 0.0;
+      owner_[a][k] = fixed_owner_[a][k];
+    }
+    if (!moving) continue;
+    evaluate(bodies, xc, -1, al, u, who, Which::Moving);
+    cell_alpha_[k] = std::max(cell_alpha_[k], al);
     for (int a = 0; a < D; ++a) {
       Vec<D> xf = xc;
       xf[a] = g_.face_position(a, i[a]);
-      evaluate(bodies, xf, a, al, u, who);
-      A[a][k] = al;
-      U[a][k] = u;
-      owner_[a][k] = who;
+      evaluate(bodies, xf, a, al, u, who, Which::Moving);
+      if (who >= 0 && al > A[a][k]) {
+        A[a][k] = al;
+        U[a][k] = u;
+        owner_[a][k] = who;
+      }
     }
   }
   evaluated_ = true;

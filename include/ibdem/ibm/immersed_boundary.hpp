@@ -33,7 +33,9 @@ class ImmersedBoundary {
   const std::vector<double>& cell_alpha() const { return cell_alpha_; }
   // Signed distance from a world point to the nearest body (periodic images
   // of bounded bodies included) and that body's index (-1 if none).
-  double distance(const std::vector<RigidBody<D>>& bodies, const Vec<D>& x, Vec<D>* n, int* owner) const;
+  enum class Which { All, Fixed, Moving };
+  double distance(const std::vector<RigidBody<D>>& bodies, const Vec<D>& x, Vec<D>* n, int* owner,
+                  Which which = Which::All) const;
   const PeriodicFrame<D>& frame() const { return frame_; }
 
   double update_seconds() const { return seconds_; }
@@ -41,7 +43,7 @@ class ImmersedBoundary {
  private:
   // alpha, owner and U_obj at one location.
   void evaluate(const std::vector<RigidBody<D>>& bodies, const Vec<D>& x, int comp, double& alpha, double& uobj,
-                int& owner) const;
+                int& owner, Which which) const;
 
   GasGrid<D> g_;
   PeriodicFrame<D> frame_;
@@ -49,6 +51,10 @@ class ImmersedBoundary {
   double d_cell_ = 0;  // Eq. 25's cell size: (prod h)^(1/D)
   std::vector<double> cell_alpha_;
   std::array<std::vector<int>, D> owner_;
+  // The bodies that never move, evaluated once.
+  std::vector<double> fixed_cell_;
+  std::array<std::vector<double>, D> fixed_face_;
+  std::array<std::vector<int>, D> fixed_owner_;
   bool evaluated_ = false;
   double seconds_ = 0;
 };
