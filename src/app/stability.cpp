@@ -130,10 +130,16 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
 BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   BodyExtent e;
   std::shared_ptr<const SolidShape> shape;
-  if (b.shape_type.empty())
-    shape = make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"));
-  else
-    shape = make_body_shape(s, b, 1.0);
+  try {
+    if (b.shape_type.empty())
+      shape = make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"));
+    else
+      shape = make_body_shape(s, b, 1.0);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind(s.file, 0) == 0) throw;
+    throw InputError(s.file + ": [[bodies]] \"" + b.name + "\" surface: " + what);
+  }
   const Vec<3> lo = shape->lower(), hi = shape->upper();
   double reach = 0, size = 1e300;
   for (int k = 0; k < s.dimensions; ++k) {

@@ -415,13 +415,20 @@ class Loader {
         b.motion = rm.string("type");
         if (b.motion == "sinusoidal") {
           b.direction = to3(rm.numbers("direction", s.dimensions));
+          if (b.direction[0] == 0 && b.direction[1] == 0 && b.direction[2] == 0)
+            rm.fail("direction", "must not be zero");
           b.amplitude = rm.number("amplitude");
           b.frequency = rm.number("frequency");
         } else if (b.motion == "rotating") {
           b.rotation_axis = to3(rm.numbers("axis", 3));
+          if (s.dimensions == 2 && (b.rotation_axis[0] != 0 || b.rotation_axis[1] != 0 || b.rotation_axis[2] == 0))
+            rm.fail("axis", "a 2-D scene rotates bodies about z: use [0.0, 0.0, 1.0]");
+          if (b.rotation_axis[0] == 0 && b.rotation_axis[1] == 0 && b.rotation_axis[2] == 0)
+            rm.fail("axis", "must not be zero");
           b.angular_velocity = rm.number("angular_velocity");
         } else {
           b.density = rm.number("density");
+          if (b.invert) r.fail("motion", "a container (invert = true) cannot move freely: it has no finite mass");
         }
         r.record("motion", std::move(om));
       } else {
@@ -474,11 +481,19 @@ class Loader {
         p.point = to3(r.numbers("point", s.dimensions));
       } else if (p.type == "body" || p.type == "annulus_void_fraction" || p.type == "residence_index") {
         p.body = r.string("body");
+        bool known = false;
+        std::string names;
+        for (const auto& b : s.bodies) {
+          known = known || b.name == p.body;
+          names += (names.empty() ? "" : ", ") + b.name;
+        }
+        if (!known)
+          r.fail("body", "no [[bodies]] table is named \"" + p.body + "\"; the bodies are: " +
+                             (names.empty() ? "none" : names));
         if (p.type != "body") p.thickness = r.number("thickness");
         if (p.type == "annulus_void_fraction") p.split = r.string("split");
       }
-      bool gas_probe = p.type == "gas_point" || p.type == "pressure_drop" || p.type == "gas_mass" ||
-                       p.type == "annulus_void_fraction";
+      bool gas_probe = p.type == "gas_point" || p.type == "pressure_drop" || p.type == "gas_mass";
       if (gas_probe && !root.contains("gas"))
         r.fail("type", "\"" + p.type + "\" measures the gas, and this scene has no [gas] table");
       s.probes.push_back(p);

@@ -182,3 +182,36 @@ TEST_CASE("docs/scene-reference.md is the schema as ibdem prints it", "[unit][sc
   INFO("regenerate with: build/ibdem --help-scene > docs/scene-reference.md");
   CHECK(r.out == doc.str());
 }
+
+TEST_CASE("body input that cannot run is refused", "[unit][scene][ibm]") {
+  const std::string tube = kBase + R"(
+[[bodies]]
+name = "tube"
+material = "glass"
+shape = { type = "cylinder", radius = 0.3e-3 }
+position = [0.001, 0.001]
+)";
+  expect_error("body_probe_unknown", tube + "\n[[probes]]\nname = \"b\"\ntype = \"body\"\nbody = \"tub\"\n",
+               {"body", "no [[bodies]] table is named \"tub\"", "tube"});
+  expect_error("body_rotating_2d_axis",
+               replace(tube, "position = [0.001, 0.001]",
+                       "position = [0.001, 0.001]\nmotion = { type = \"rotating\", axis = [1.0, 0.0, 0.0], angular_velocity = 5.0 }"),
+               {"axis", "rotates bodies about z"});
+  expect_error("body_free_container",
+               replace(tube, "position = [0.001, 0.001]",
+                       "position = [0.001, 0.001]\ninvert = true\nmotion = { type = \"free\", density = 7900.0 }"),
+               {"motion", "cannot move freely"});
+  expect_error("body_stl_open",
+               replace(tube, "shape = { type = \"cylinder\", radius = 0.3e-3 }",
+                       "surface = \"" IBDEM_TEST_DATA "/data/geometry/cube_open.stl\""),
+               {"[[bodies]] \"tube\"", "cube_open.stl", "not closed", "border edges"});
+  expect_error("body_stl_missing",
+               replace(tube, "shape = { type = \"cylinder\", radius = 0.3e-3 }", "surface = \"no_such.stl\""),
+               {"surface", "file not found"});
+  // A body whose surface jumps more than a cell per gas step (hard limit).
+  expect_error("body_too_fast",
+               replace(tube + "\n[gas]\ncells = [10, 10]\ntime_step = 1e-4\n", "position = [0.001, 0.001]",
+                       "position = [0.001, 0.001]\nmotion = { type = \"sinusoidal\", direction = [1.0, 0.0], "
+                       "amplitude = 1e-4, frequency = 10000.0 }"),
+               {"[gas] time_step", "gas_body_travel_tube", "lower it below"});
+}
