@@ -119,22 +119,32 @@ void RigidBody<D>::integrate(double dt, const Vec<D>& force, const Spin<D>& torq
     const double th = std::atan2(R_[3], R_[0]) + dt * w_;
     R_ = {std::cos(th), -std::sin(th), 0, std::sin(th), std::cos(th), 0, 0, 0, 1};
   } else {
-    // Eq. 29 in the world frame: I dw/dt = T - w x (I w), I = R I_b R^T.
-    const Eigen::Matrix3d R = as_matrix(R_);
-    const Eigen::Matrix3d I = R * as_matrix(Ib_) * R.transpose();
-    const Eigen::Vector3d w(w_[0], w_[1], w_[2]), T(torque[0], torque[1], torque[2]);
-    const Eigen::Vector3d wn = w + dt * I.ldlt().solve(T - w.cross(I * w));
-    w_ = {{wn[0], wn[1], wn[2]}};
-    // dq/dt = 1/2 (0, w) q
-    Eigen::Quaterniond q(q_[0], q_[1], q_[2], q_[3]);
-    const Eigen::Quaterniond wq(0, wn[0], wn[1], wn[2]);
-    Eigen::Quaterniond dq = wq * q;
-    q.coeffs() += 0.5 * dt * dq.coeffs();
+    // Eq. 29 as dL/dt = T for the world angular momentum L = I w, I = R I_b R^T:
+    // L exact for the torque, w = I^-1 L, then the rotation by |w| dt about
+    // w (exact exponential map, w taken at the half-step orientation):
+    // torque-free, L is conserved to round-off, the energy to second order.
+    Eigen::Matrix3d R = as_matrix(R_);
+    const Eigen::Matrix3d Ib = as_matrix(Ib_);
+    Eigen::Vector3d L(L_[0], L_[1], L_[2]);
+    L += dt * Eigen::Vector3d(torque[0], torque[1], torque[2]);
+    // Second order: the rate at the orientation half a step on.
+    auto rotated = [](const Eigen::Quaterniond& q0, const Eigen::Vector3d& w, double t) {
+      const double angle = w.norm() * t;
+      return angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w.normalized())) * q0 : q0;
+    };
+    const Eigen::Quaterniond q0(q_[0], q_[1], q_[2], q_[3]);
+    const Eigen::Vector3d w0 = (R * Ib * R.transpose()).ldlt().solve(L);
+    const Eigen::Matrix3d Rh = rotated(q0, w0, 0.5 * dt).normalized().toRotationMatrix();
+    const Eigen::Vector3d wh = (Rh * Ib * Rh.transpose()).ldlt().solve(L);
+    Eigen::Quaterniond q = rotated(q0, wh, dt);
     q.normalize();
     q_ = {q.w(), q.x(), q.y(), q.z()};
-    const Eigen::Matrix3d m = q.toRotationMatrix();
+    R = q.toRotationMatrix();
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) R_[3 * i + j] = m(i, j);
+      for (int j = 0; j < 3; ++j) R_[3 * i + j] = R(i, j);
+    const Eigen::Vector3d wn = (R * Ib * R.transpose()).ldlt().solve(L);
+    w_ = {{wn[0], wn[1], wn[2]}};
+    L_ = {{L[0], L[1], L[2]}};
   }
 }
 

@@ -60,6 +60,7 @@ class RigidBody {
   void stop() {
     v_ = Vec<D>::zero();
     w_ = spin_zero<D>();
+    L_ = {{0, 0, 0}};
   }
   // Prescribed motions: the pose and velocity at time t (no-op if fixed or free).
   void set_time(double t);
@@ -126,6 +127,7 @@ class RigidBody {
   Spin<D> w_ = spin_zero<D>();
   std::array<double, 9> R_{1, 0, 0, 0, 1, 0, 0, 0, 1};
   std::array<double, 4> q_{1, 0, 0, 0};  // free 3-D bodies: unit quaternion (w, x, y, z)
+  Vec<3> L_{{0, 0, 0}};                  // and their world angular momentum
   double mass_ = 0;
   std::array<double, 9> Ib_{};
   double reach_ = 0;
