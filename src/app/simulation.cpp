@@ -37,6 +37,16 @@ Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), th
       return false;
     };
   create_particles<D>(s, rng_, p, in_solid);
+  // Particles read from files must not start inside a body either.
+  for (std::size_t i = 0; i < p.size() && !bodies_.empty(); ++i)
+    for (const auto& b : bodies_) {
+      const double gap = b.distance(frame_.image_of(b, p.x[i]), nullptr);
+      if (gap < p.radius[i] * (1 - s.dem.max_overlap))
+        throw InputError(s.file + ": particle id " + std::to_string(p.id[i]) + " (from a [[particles]] file) lies " +
+                         (gap < 0 ? "inside" : "too deep against") + " body \"" + b.name() +
+                         "\" (centre " + std::to_string(gap) + " m from its surface, radius " +
+                         std::to_string(p.radius[i]) + " m); move it out of the body");
+    }
   dt_ = resolve_dem_time_step(s);
   Box box;
   box.lower = s.lower;
