@@ -28,7 +28,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CGAL 5.5 REQUIRED)
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
+             RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 if(IBDEM_TESTS)
@@ -65,9 +66,26 @@ file(GLOB_RECURSE IBDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_library(ibdem_app STATIC ${IBDEM_APP_SOURCES})
 target_link_libraries(ibdem_app PUBLIC ibdem_io ibdem_geometry ibdem_core)
 
+# Headless renders (docs/rendering.md): the only target that links OpenGL,
+# on an OSMesa context. OSMesa comes first among the link libraries so that
+# libOSMesa precedes libGL/libOpenGL in the binary's NEEDED list, and the GLX
+# entry points that GLEW asks for are answered by the binary itself.
+file(GLOB_RECURSE IBDEM_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(ibdem_render STATIC ${IBDEM_RENDER_SOURCES})
+target_include_directories(ibdem_render PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(ibdem_render PUBLIC PkgConfig::OSMESA
+                      PRIVATE VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
+                      VTK::RenderingFreeType VTK::IOImage VTK::IOXML VTK::FiltersSources VTK::CommonDataModel)
+foreach(sym glXGetProcAddressARB glXGetProcAddress glXGetCurrentDisplay glXQueryVersion glXGetClientString)
+  target_link_options(ibdem_render INTERFACE "LINKER:--export-dynamic-symbol=${sym}")
+endforeach()
+set(IBDEM_RENDER_MODULES VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
+    VTK::RenderingFreeType VTK::IOImage VTK::FiltersSources)
+
 add_executable(ibdem src/main.cpp)
-target_link_libraries(ibdem PRIVATE ibdem_app)
+target_link_libraries(ibdem PRIVATE PkgConfig::OSMESA ibdem_render ibdem_app)
 vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+vtk_module_autoinit(TARGETS ibdem ibdem_render MODULES ${IBDEM_RENDER_MODULES})
 
 add_subdirectory(bench)
 

@@ -10,6 +10,7 @@
 
 #include "ibdem/app/run.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
+#include "ibdem/render/render_run.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
 #include "ibdem/util/error.hpp"
@@ -30,6 +31,13 @@ usage:
   ibdem geometry FILE.stl [--units mm]
   ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
   ibdem --version | --help | --help-scene
+
+render options:
+  --frame N       render frame N of DIR/series.pvd (default: the last)
+  --all           render every frame
+  --width W --height H   image size in pixels (default: 1280 x 720)
+  --backend osmesa       headless OpenGL (the default; egl is not in this version)
+  writes DIR/renders/frame_NNNNNN.png
 
 run options:
   --out DIR       output folder (default: runs/<scene name>)
@@ -91,6 +99,38 @@ int cmd_check(const std::vector<std::string>& a) {
   const ibdem::Scene s = ibdem::load_scene(a[0]);
   ibdem::check_scene(s, std::cout);
   std::cout << "ibdem: " << a[0] << " is valid\n";
+  return ibdem::kExitDone;
+}
+
+long parse_count(const std::string& opt, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || x < lo || x > hi)
+    bad_option(opt + " " + v + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+  return x;
+}
+
+int cmd_render(const std::vector<std::string>& a) {
+  ibdem::render::RenderOptions o;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
+      return a[++i];
+    };
+    if (a[i] == "--frame") { const std::string v = value(); o.frame = parse_count("--frame", v, 0, 1L << 40); }
+    else if (a[i] == "--all") o.all = true;
+    else if (a[i] == "--width") { const std::string v = value(); o.width = static_cast<int>(parse_count("--width", v, 16, 8192)); }
+    else if (a[i] == "--height") { const std::string v = value(); o.height = static_cast<int>(parse_count("--height", v, 16, 8192)); }
+    else if (a[i] == "--backend") o.backend = value();
+    else if (a[i] == "--movie") bad_option("render: --movie is not part of this version yet");
+    else if (!a[i].empty() && a[i][0] == '-') bad_option("render: unknown option " + a[i]);
+    else if (o.dir.empty()) o.dir = a[i];
+    else bad_option("render: more than one run folder given (" + o.dir + ", " + a[i] + ")");
+  }
+  if (o.dir.empty()) bad_option("render: no run folder given");
+  if (o.all && o.frame) bad_option("render: give --frame N or --all, not both");
+  const auto frames = ibdem::render::render_run(o, &std::cout);
+  std::cout << "ibdem: rendered " << frames.size() << " frame(s) into " << o.dir << "/renders\n";
   return ibdem::kExitDone;
 }
 
@@ -164,7 +204,8 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(rest);
     if (cmd == "check") return cmd_check(rest);
     if (cmd == "geometry") return cmd_geometry(rest);
-    if (cmd == "render" || cmd == "study")
+    if (cmd == "render") return cmd_render(rest);
+    if (cmd == "study")
       throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
     bad_option("unknown command '" + cmd + "'");
   } catch (const ibdem::InputError& e) {

@@ -1,0 +1,169 @@
+// `ibdem render` (docs/rendering.md): a tiny 2-D run with gas and a
+// cylinder, made with the real binary, rendered headless (no DISPLAY) on
+// OSMesa; the PNG has the requested size, is not all black, and shows both
+// the gas colour map and the particles. The binary lists libOSMesa ahead of
+// libGL/libOpenGL among its NEEDED libraries (else: black images, no error).
+// Bad input exits 2.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkSmartPointer.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Runs a command without DISPLAY; its exit code.
+int run(const std::string& args, const std::string& log) {
+  const std::string cmd = "env -u DISPLAY OMP_WAIT_POLICY=passive " + std::string(IBDEM_BINARY) + " " + args + " > " +
+                          log + " 2>&1";
+  const int s = std::system(cmd.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The tiny run, made once per test process.
+const fs::path& tiny_run() {
+  static const fs::path dir = [] {
+    fs::remove_all("render_test");
+    fs::create_directories("render_test");
+    const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene.toml";
+    REQUIRE(run("run " + scene + " --out render_test/run --threads 1 --quiet", "render_test/run_log.txt") == 0);
+    return fs::path("render_test/run");
+  }();
+  return dir;
+}
+
+struct Pixels {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;  // 3 bytes per pixel
+};
+
+Pixels read_png(const fs::path& p) {
+  vtkNew<vtkPNGReader> r;
+  r->SetFileName(p.c_str());
+  r->Update();
+  vtkImageData* img = r->GetOutput();
+  Pixels px;
+  int dims[3];
+  img->GetDimensions(dims);
+  px.width = dims[0];
+  px.height = dims[1];
+  const int nc = img->GetNumberOfScalarComponents();
+  const auto* data = static_cast<const unsigned char*>(img->GetScalarPointer());
+  for (long i = 0; i < static_cast<long>(px.width) * px.height; ++i)
+    for (int c = 0; c < 3; ++c) px.rgb.push_back(data[i * nc + std::min(c, nc - 1)]);
+  return px;
+}
+
+struct Census {
+  std::size_t distinct = 0, lit = 0, warm = 0, gas_blue = 0, gas_pale = 0;
+};
+
+// Particles are warm (red, orange, pink, dark red: red well above blue);
+// the gas map runs from dark blue (blue above red) to pale yellow.
+Census census(const Pixels& px) {
+  Census c;
+  std::set<unsigned> colours;
+  for (std::size_t i = 0; i + 2 < px.rgb.size(); i += 3) {
+    const int r = px.rgb[i], g = px.rgb[i + 1], b = px.rgb[i + 2];
+    colours.insert(static_cast<unsigned>(r << 16 | g << 8 | b));
+    if (r + g + b > 90) ++c.lit;
+    if (r > b + 60 && r > 100 && !(g > 220 && b > 160)) ++c.warm;
+    if (b > r + 30 && b > 80) ++c.gas_blue;
+    if (r > 240 && g > 230 && b > 160 && b < 220) ++c.gas_pale;
+  }
+  c.distinct = colours.size();
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("render the last frame and a chosen one of a 2-D run with gas and a body", "[unit][render]") {
+  const fs::path& dir = tiny_run();
+  REQUIRE(fs::exists(dir / "series.pvd"));
+  REQUIRE(run("render " + dir.string() + " --width 640 --height 400", "render_test/render_log.txt") == 0);
+  const fs::path last = dir / "renders" / "frame_000002.png";  // frames at 0, 1 and 2 ms: the last is 2
+  REQUIRE(fs::exists(last));
+  const Pixels px = read_png(last);
+  CHECK(px.width == 640);
+  CHECK(px.height == 400);
+  const Census c = census(px);
+  INFO("distinct " << c.distinct << ", lit " << c.lit << ", warm " << c.warm << ", blue " << c.gas_blue << ", pale "
+                   << c.gas_pale << "\n" << slurp("render_test/render_log.txt"));
+  CHECK(c.lit > 640 * 400 / 4);     // not black: the domain fills much of the frame
+  CHECK(c.distinct > 30);           // colour map, band colours, text, scalar bar
+  CHECK(c.warm > 3000);             // 300 particles of about 17 px
+  CHECK(c.gas_blue > 2000);         // the bed's void fraction
+  CHECK(c.gas_pale > 20000);        // the freeboard (void fraction 1)
+
+  REQUIRE(run("render " + dir.string() + " --frame 0 --width 320 --height 240", "render_test/render0_log.txt") == 0);
+  const Pixels p0 = read_png(dir / "renders" / "frame_000000.png");
+  CHECK(p0.width == 320);
+  CHECK(p0.height == 240);
+  CHECK(census(p0).warm > 300);
+}
+
+TEST_CASE("render --all writes one PNG per frame", "[unit][render]") {
+  const fs::path& dir = tiny_run();
+  fs::remove_all(dir / "renders");
+  REQUIRE(run("render " + dir.string() + " --all --width 200 --height 120", "render_test/render_all_log.txt") == 0);
+  for (const char* f : {"frame_000000.png", "frame_000001.png", "frame_000002.png"})
+    CHECK(fs::exists(dir / "renders" / f));
+}
+
+TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
+  const fs::path& dir = tiny_run();
+  fs::create_directories("render_test/empty");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render render_test/no_such_dir", "no such run folder"},
+      {"render render_test/empty", "series.pvd"},
+      {"render " + dir.string() + " --frame 7", "--frame 7"},
+      {"render " + dir.string() + " --width 0", "--width"},
+      {"render " + dir.string() + " --colour red", "unknown option"},
+      {"render " + dir.string() + " --backend egl", "not built in this version"},
+      {"render", "no run folder"},
+  };
+  for (const auto& [args, message] : cases) {
+    INFO(args);
+    CHECK(run(args, "render_test/bad_log.txt") == 2);
+    CHECK(slurp("render_test/bad_log.txt").find(message) != std::string::npos);
+  }
+}
+
+TEST_CASE("the binary lists libOSMesa before any libGL/libOpenGL among its NEEDED libraries", "[unit][render]") {
+  const std::string cmd = std::string("readelf -d ") + IBDEM_BINARY;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::vector<std::string> needed;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) {
+    const std::string s(line);
+    const auto a = s.find("(NEEDED)"), l = s.find('['), r = s.find(']');
+    if (a != std::string::npos && l != std::string::npos && r > l) needed.push_back(s.substr(l + 1, r - l - 1));
+  }
+  REQUIRE(pclose(p) == 0);
+  std::size_t osmesa = needed.size();
+  for (std::size_t i = 0; i < needed.size(); ++i)
+    if (needed[i].rfind("libOSMesa", 0) == 0 && osmesa == needed.size()) osmesa = i;
+  REQUIRE(osmesa < needed.size());
+  for (std::size_t i = 0; i < needed.size(); ++i) {
+    INFO(needed[i]);
+    if (needed[i].rfind("libGL.", 0) == 0 || needed[i].rfind("libOpenGL", 0) == 0 || needed[i].rfind("libGLX", 0) == 0)
+      CHECK(i > osmesa);
+  }
+}
