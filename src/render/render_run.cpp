@@ -275,7 +275,8 @@ class FrameRenderer {
     }
 
     char label[96];
-    std::snprintf(label, sizeof label, "t = %.4f s", f.time);
+    if (std::abs(f.time) < 1.0) std::snprintf(label, sizeof label, "t = %.3f ms", 1e3 * f.time);
+    else std::snprintf(label, sizeof label, "t = %.4f s", f.time);
     vtkNew<vtkTextActor> text;
     text->SetInput(label);
     text->GetTextProperty()->SetFontSize(std::max(12, h_ / 28));
