@@ -142,7 +142,8 @@ void Simulation<D>::make_bodies() {
   // Distance-cache spacing for STL surfaces: a tenth of the smallest
   // particle radius (interpolation error ~ spacing^2 x curvature).
   double rmin = 1e300;
-  for (const auto& sp : s_.species) rmin = std::min(rmin, 0.5 * sp.diameter_mean);
+  for (double r : species_min_radius(s_))  // inserted: mean - 3 std; files: their smallest
+    if (r > 0) rmin = std::min(rmin, r);
   if (!(rmin < 1e299)) rmin = 1e-4;
   bodies_.reserve(s_.bodies.size());
   for (const auto& b : s_.bodies) {
