@@ -14,15 +14,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Vec<3> unit(Vec<3> a) {
-  const double l = norm(a);
-  return l > 0 ? a * (1 / l) : Vec<3>{{0, 0, 1}};
-}
 
 // Some unit vector normal to a (for points on an axis).
 Vec<3> any_normal(const Vec<3>& a) {
   const Vec<3> t = std::abs(a[0]) < 0.9 ? Vec<3>{{1, 0, 0}} : Vec<3>{{0, 1, 0}};
-  return unit(cross(a, t));
+  return unit_or_z(cross(a, t));
 }
 
 class Sphere final : public SolidShape {
@@ -78,7 +74,7 @@ class Sphere final : public SolidShape {
 
 class Cylinder final : public SolidShape {
  public:
-  Cylinder(double r, Vec<3> axis, double length) : r_(r), a_(unit(axis)), half_(0.5 * length) {}
+  Cylinder(double r, Vec<3> axis, double length) : r_(r), a_(unit_or_z(axis)), half_(0.5 * length) {}
   double distance(const Vec<3>& x, Vec<3>* n) const override {
     const double z = dot(x, a_);
     const Vec<3> radial = x - a_ * z;

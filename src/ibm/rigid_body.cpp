@@ -12,10 +12,6 @@ namespace {
 
 constexpr double kTwoPi = 6.28318530717958647692;
 
-Vec<3> unit3(Vec<3> a) {
-  const double l = norm(a);
-  return l > 0 ? a * (1 / l) : Vec<3>{{0, 0, 1}};
-}
 
 Eigen::Matrix3d as_matrix(const std::array<double, 9>& a) {
   Eigen::Matrix3d m;
@@ -30,8 +26,8 @@ template <int D>
 RigidBody<D>::RigidBody(std::string name, std::shared_ptr<const SolidShape> shape, BodyMotion motion, int material,
                         Vec<D> position, double depth)
     : name_(std::move(name)), shape_(std::move(shape)), motion_(motion), material_(material) {
-  motion_.direction = unit3(motion_.direction);
-  motion_.axis = unit3(motion_.axis);
+  motion_.direction = unit_or_z(motion_.direction);
+  motion_.axis = unit_or_z(motion_.axis);
   if (D == 2 && motion_.kind == BodyMotion::Kind::Rotating &&
       (std::abs(motion_.axis[0]) > 1e-12 || std::abs(motion_.axis[1]) > 1e-12))
     throw InputError("body " + name_ + ": a 2-D scene rotates bodies about z only (axis = [0, 0, 1])");

@@ -47,6 +47,12 @@ constexpr double dot(const Vec<D>& a, const Vec<D>& b) {
 template <int D>
 inline double norm(const Vec<D>& a) { return std::sqrt(dot(a, a)); }
 
+// a / |a|; the zero vector gives +z (an axis nobody set).
+inline Vec<3> unit_or_z(const Vec<3>& a) {
+  const double l = norm(a);
+  return l > 0 ? a * (1 / l) : Vec<3>{{0, 0, 1}};
+}
+
 // Angular quantities: 3 components in 3-D, the z component alone in 2-D.
 template <int D>
 using Spin = std::conditional_t<D == 3, Vec<3>, double>;
