@@ -17,9 +17,6 @@
 #include "ibdem/app/stability.hpp"
 #include "ibdem/io/json.hpp"
 #include "ibdem/io/vtk_output.hpp"
-#include "ibdem/geometry/body_shape.hpp"
-#include "ibdem/geometry/mesh_shape.hpp"
-#include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -307,10 +304,7 @@ void check_dim(const Scene& s, std::ostream& out) {
   if (s.bodies.empty()) out << "bodies     none (no immersed boundary)\n";
   for (const auto& b : s.bodies) {
     const BodyExtent e = body_extent(s, b);  // loads the surface; errors name the scene and the body
-    const std::shared_ptr<const SolidShape> shape =
-        b.shape_type.empty() ? std::shared_ptr<const SolidShape>(make_stl_shape(b.surface, stl_unit_scale(b.units, s.file)))
-                             : make_body_shape(s, b, 1.0);
-    out << "body       " << b.name << ": " << shape->describe() << (b.invert && b.shape_type.empty() ? ", inverted" : "")
+    out << "body       " << b.name << ": " << e.description << (b.invert && b.shape_type.empty() ? ", inverted" : "")
         << "; " << b.motion;
     if (e.surface_speed > 0 && b.motion != "free") out << ", surface speed up to " << e.surface_speed << " m/s";
     out << "\n";

@@ -140,6 +140,7 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
     if (what.rfind(s.file, 0) == 0) throw;
     throw InputError(s.file + ": [[bodies]] \"" + b.name + "\" surface: " + what);
   }
+  e.description = shape->describe();
   const Vec<3> lo = shape->lower(), hi = shape->upper();
   double reach = 0, size = 1e300;
   for (int k = 0; k < s.dimensions; ++k) {

@@ -45,6 +45,7 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& min_ra
 // unbounded) and its fastest surface speed (m/s) under its motion law.
 struct BodyExtent {
   double size = 0, surface_speed = 0;
+  std::string description;  // the shape's describe()
 };
 BodyExtent body_extent(const Scene& s, const BodySpec& b);
 void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const BodyExtent& e, std::vector<StepLimit>& out,
