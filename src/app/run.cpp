@@ -124,6 +124,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     frames->write_particles(t, dem.particles());
     if (gas) frames->write_gas(t, *gas, sim.ibm() ? &sim.ibm()->cell_alpha() : nullptr);
     if (!sim.bodies().empty()) frames->write_bodies(t, sim.bodies());
+    if (o.on_frame) o.on_frame(res.out_dir, frames->frames() - 1, t);
     next_frame += s.output.interval;
     while (next_frame <= t) next_frame += s.output.interval;
     output_seconds += std::chrono::duration<double>(Clock::now() - t0).count();

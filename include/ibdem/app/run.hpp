@@ -1,6 +1,8 @@
 #pragma once
 // Running and checking scenes (interface.md "Command line").
 #include <atomic>
+#include <cstddef>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -15,6 +17,9 @@ struct RunOptions {
   int threads = 0;                     // 0 = all cores
   bool quiet = false;
   bool resume = false;
+  // Called after each VTK frame is written (frames/*_<index>.*, listed in
+  // series.pvd): `ibdem run` renders frames while the run goes on with it.
+  std::function<void(const std::string& out_dir, std::size_t index, double t)> on_frame;
 };
 
 struct RunResult {
