@@ -2,6 +2,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <iomanip>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "ibdem/app/run.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
+#include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/render/render_run.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
@@ -44,7 +46,8 @@ run options:
   --end-time T    simulated time in s (default: [scene] end_time)
   --threads N     worker threads (default: all cores)
   --quiet         a progress line every few seconds instead of a bar
-  --resume        continue from DIR/checkpoint.h5
+  --resume        continue from DIR/checkpoint.h5 (DIR: --out or runs/<scene name>);
+                  `ibdem run --resume DIR` finds the scene from the checkpoint
 
 exit codes: 0 done, 1 the run failed, 2 bad input, 130 interrupted
 --help-scene prints every scene key with its type, unit, default and range.
@@ -85,6 +88,13 @@ int cmd_run(const std::vector<std::string>& a) {
     else bad_option("run: more than one scene file given (" + scene + ", " + a[i] + ")");
   }
   if (scene.empty()) bad_option("run: no scene file given");
+  // `ibdem run --resume DIR`: the scene that wrote DIR/checkpoint.h5.
+  if (std::filesystem::is_directory(scene)) {
+    if (!o.resume) bad_option("run: " + scene + " is a folder; give a scene file, or --resume to continue that run");
+    const ibdem::CheckpointReader r((std::filesystem::path(scene) / "checkpoint.h5").string());
+    if (o.out_dir.empty()) o.out_dir = scene;
+    scene = r.read_text("run/scene_file");
+  }
   const ibdem::Scene s = ibdem::load_scene(scene);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

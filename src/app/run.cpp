@@ -10,11 +10,13 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "ibdem/app/progress.hpp"
 #include "ibdem/app/simulation.hpp"
 #include "ibdem/app/stability.hpp"
+#include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/io/json.hpp"
 #include "ibdem/io/vtk_output.hpp"
 #include "ibdem/util/error.hpp"
@@ -44,6 +46,25 @@ std::string limits_json(const std::vector<StepLimit>& limits) {
   return Json::array(items);
 }
 
+// A checkpoint continues only the scene that wrote it (end_time may change).
+void check_same_scene(const Scene& s, const StateReader& r) {
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    std::string l;
+    while (std::getline(in, l))
+      if (l.rfind("#", 0) != 0 && l.rfind("end_time", 0) != 0) out.push_back(l);
+    return out;
+  };
+  const auto a = lines(r.read_text("run/scene")), b = lines(s.resolved_toml);
+  for (std::size_t k = 0; k < std::max(a.size(), b.size()); ++k) {
+    const std::string x = k < a.size() ? a[k] : "(end)", y = k < b.size() ? b[k] : "(end)";
+    if (x != y)
+      r.fail("written by another scene than " + s.file + ": the checkpoint's resolved scene has `" + x +
+             "` where this one has `" + y + "` (only end_time may change between a run and its --resume)");
+  }
+}
+
 template <int D>
 RunResult run_dim(const Scene& s, const RunOptions& o) {
   const auto wall0 = Clock::now();
@@ -56,8 +77,14 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     rs << s.resolved_toml;
   }
   const double end_time = o.end_time.value_or(s.end_time);
+  const std::string ckpt_path = (fs::path(res.out_dir) / "checkpoint.h5").string();
+  std::unique_ptr<CheckpointReader> resume;
+  if (o.resume) {
+    resume = std::make_unique<CheckpointReader>(ckpt_path);
+    check_same_scene(s, *resume);
+  }
 
-  Simulation<D> sim(s, threads);
+  Simulation<D> sim(s, threads, resume.get());
   DemSolver<D>& dem = sim.dem();
   const double dt = sim.dem_time_step();
   std::vector<std::string> warnings;
@@ -74,8 +101,6 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     for (const auto& b : gas->boundaries()) closed = closed && !b.open();
   // Outputs the scene asks for that this version does not write yet: said
   // plainly in the report, never silently dropped.
-  if (s.output.checkpoint_interval > 0)
-    warnings.push_back("[output] checkpoint_interval: this version writes no checkpoint.h5 yet");
   if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
   if (!sim.setup().settled)
     warnings.push_back("settling stopped after [dem] settle_max_time = " + std::to_string(s.dem.settle_max_time) +
@@ -85,8 +110,12 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   for (auto& p : make_body_probes<D>(s, sim.bodies(), sim.slab_depth())) probes.push_back(std::move(p));
   if (gas)
     for (auto& p : make_gas_probes<D>(s, *gas)) probes.push_back(std::move(p));
-  for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
   std::vector<double> next_sample(probes.size(), 0.0);
+  if (resume) {
+    for (auto& p : probes) p->load_state(*resume, "probes/" + p->spec().name + "/");
+    resume->array("run/next_sample", next_sample, probes.size());
+  }
+  for (auto& p : probes) p->open((fs::path(res.out_dir) / "probes").string());
 
   // DEM steps to end_time; with gas, the nearest whole number of gas steps.
   const std::uint64_t sub = static_cast<std::uint64_t>(sim.dem_steps_per_gas_step());
@@ -109,13 +138,22 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     }
     probe_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   };
-  sample(0.0, true);
+  if (!resume) sample(0.0, true);
   // VTK frames for ParaView, every [output] interval (0 = none).
   // gas_steps.csv: the SIMPLE loop of every gas step.
   std::ofstream gas_log;
+  std::uint64_t gas_log_rows = 0;
   if (gas) {
-    gas_log.open(fs::path(res.out_dir) / "gas_steps.csv");
-    gas_log << "t,simple_iterations,residual,linear_iterations,cfl\n" << std::setprecision(8);
+    const fs::path log_path = fs::path(res.out_dir) / "gas_steps.csv";
+    if (resume) {
+      gas_log_rows = static_cast<std::uint64_t>(resume->integer("run/gas_log_rows"));
+      keep_first_lines(log_path.string(), gas_log_rows + 1);
+      gas_log.open(log_path, std::ios::app);
+    } else {
+      gas_log.open(log_path);
+      gas_log << "t,simple_iterations,residual,linear_iterations,cfl\n";
+    }
+    gas_log << std::setprecision(8);
   }
   std::optional<FrameSeries> frames;
   double next_frame = 0, output_seconds = 0;
@@ -131,11 +169,44 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   };
   if (s.output.interval > 0) {
     frames.emplace(res.out_dir);
-    write_frame(0.0);
+    if (resume) {
+      frames->load_state(*resume);
+      next_frame = resume->scalar("run/next_frame");
+    } else {
+      write_frame(0.0);
+    }
   }
 
+  // checkpoint.h5 every [output] checkpoint_interval, and when the run stops
+  // (completed or interrupted; a failed run keeps its last good one).
+  const double ckpt_interval = s.output.checkpoint_interval;
+  double next_ckpt = resume ? resume->scalar("run/next_checkpoint") : ckpt_interval;
+  double ckpt_seconds = 0, ckpt_time = resume ? sim.time() : -1;
+  std::size_t ckpt_count = 0;
+  auto write_checkpoint = [&](double t) {
+    const auto t0 = Clock::now();
+    CheckpointWriter w(ckpt_path);
+    w.write_text("run/scene", s.resolved_toml);
+    w.write_text("run/scene_file", fs::absolute(s.file).string());
+    w.integer("run/dimensions", D);
+    sim.save_state(w);
+    for (const auto& p : probes) p->save_state(w, "probes/" + p->spec().name + "/");
+    w.array("run/next_sample", next_sample);
+    w.scalar("run/next_frame", next_frame);
+    w.scalar("run/next_checkpoint", next_ckpt);
+    w.integer("run/gas_log_rows", static_cast<std::int64_t>(gas_log_rows));
+    if (frames) frames->save_state(w);
+    for (auto& p : probes) p->flush();
+    if (gas_log.is_open()) gas_log.flush();
+    w.commit();
+    ckpt_time = t;
+    ++ckpt_count;
+    ckpt_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+
   const auto loop0 = Clock::now();
-  std::uint64_t step = 0;
+  std::uint64_t step = sim.steps();
+  const std::uint64_t step0 = step;
   res.status = "completed";
   try {
     while (step < n_steps) {
@@ -150,9 +221,14 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
         const GasStepStats& gs = gas->last();
         gas_log << t << "," << gs.iterations << "," << gs.residual << "," << gs.linear_iterations << ","
                 << gs.max_cfl << "\n";
+        ++gas_log_rows;
       }
       sample(t, false);
       if (frames && t >= next_frame - half_step) write_frame(t);
+      if (ckpt_interval > 0 && t >= next_ckpt - half_step && step < n_steps) {
+        while (next_ckpt <= t + half_step) next_ckpt += ckpt_interval;
+        write_checkpoint(t);
+      }
       progress.update(t, step, dem.particles().size());
     }
   } catch (const RunError& e) {
@@ -165,13 +241,27 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double sim_time = step * dt;
   const double loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
   progress.done(sim_time, step, dem.particles().size());
+  // The state at the stop, before finish() (a histogram's file is written
+  // from its sums and stays continuable).
+  if (res.status != "failed") {
+    try {
+      write_checkpoint(sim_time);
+    } catch (const RunError& e) {
+      res.status = "failed";
+      res.exit_code = kExitRunFailed;
+      res.message = e.what();
+    }
+  }
   for (auto& p : probes) {
     p->finish(sim_time, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame()});
     p->flush();
   }
   if (res.status == "interrupted")
-    warnings.push_back("interrupted at t = " + std::to_string(sim_time) +
-                       " s; this version writes no checkpoint, so --resume cannot continue it");
+    warnings.push_back("interrupted at t = " + std::to_string(sim_time) + " s; checkpoint written: `ibdem run " +
+                       s.file + " --out " + res.out_dir + " --resume` continues");
+  if (res.status == "failed")
+    warnings.push_back(ckpt_time >= 0 ? "the last good checkpoint (t = " + std::to_string(ckpt_time) + " s) is kept in " + ckpt_path
+                                      : std::string("no checkpoint was written before the failure"));
 
   // report.json (interface.md "What a run writes").
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -204,6 +294,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                          "(largest residual " + std::to_string(gst.max_residual) + "); raise max_iterations");
   }
   if (frames) timings.num("output", output_seconds);
+  if (ckpt_count) timings.num("checkpoint", ckpt_seconds);
   std::vector<std::string> bodies_json;
   if (!sim.bodies().empty()) {
     double ibm_seconds = sim.ibm() ? sim.ibm()->update_seconds() : 0.0;
@@ -240,12 +331,16 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       .num("wall_seconds", wall)
       .num("loop_wall_seconds", loop_wall)
       .integer("dem_steps", static_cast<std::int64_t>(step))
+      .integer("dem_steps_this_run", static_cast<std::int64_t>(step - step0))
       .integer("gas_steps", static_cast<std::int64_t>(gst.steps))
       .num("dem_time_step", dt);
   if (gas) r.num("gas_time_step", gas->dt()); else r.null("gas_time_step");
   r.integer("particles", static_cast<std::int64_t>(dem.particles().size()))
       .integer("cells", gas ? static_cast<std::int64_t>(gas->grid().cells) : 0)
-      .num("particle_steps_per_second", loop_wall > 0 ? dem.particles().size() * static_cast<double>(step) / loop_wall : 0);
+      .num("particle_steps_per_second",
+           loop_wall > 0 ? dem.particles().size() * static_cast<double>(step - step0) / loop_wall : 0);
+  if (resume) r.num("resumed_from", step0 * dt); else r.null("resumed_from");
+  if (ckpt_time >= 0) r.num("checkpoint_time", ckpt_time); else r.null("checkpoint_time");
   // Relative change of the gas mass where no gas crosses the boundary.
   if (gas && closed) r.num("gas_mass_drift", (gas->total_mass() - mass0) / mass0); else r.null("gas_mass_drift");
   r.integer("threads", threads)
@@ -323,8 +418,6 @@ void check_dim(const Scene& s, std::ostream& out) {
 }  // namespace
 
 RunResult run_scene(const Scene& s, const RunOptions& o) {
-  if (o.resume)
-    throw InputError("--resume: this version writes no checkpoints yet, so there is nothing to resume");
   return s.dimensions == 2 ? run_dim<2>(s, o) : run_dim<3>(s, o);
 }
 

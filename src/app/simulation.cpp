@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "ibdem/dem/insertion.hpp"
 #include "ibdem/geometry/body_shape.hpp"
@@ -21,7 +22,8 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
 }
 
 template <int D>
-Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), threads_(threads) {
+Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume)
+    : s_(s), rng_(s.seed), threads_(threads) {
   for (int a = 0; a < D; ++a) {
     frame_.periodic[a] = s.periodic[a];
     frame_.lower[a] = s.lower[a];
@@ -36,9 +38,13 @@ Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), th
         if (b.distance(frame_.image_of(b, x), nullptr) < r) return true;
       return false;
     };
-  create_particles<D>(s, rng_, p, in_solid);
+  if (resume) {
+    load_particles(*resume, p);
+  } else {
+    create_particles<D>(s, rng_, p, in_solid);
+  }
   // Particles read from files must not start inside a body either.
-  for (std::size_t i = 0; i < p.size() && !bodies_.empty(); ++i)
+  for (std::size_t i = 0; i < p.size() && !bodies_.empty() && !resume; ++i)
     for (const auto& b : bodies_) {
       const double gap = b.distance(frame_.image_of(b, p.x[i]), nullptr);
       if (gap < p.radius[i] * (1 - s.dem.max_overlap))
@@ -65,13 +71,48 @@ Simulation<D>::Simulation(const Scene& s, int threads) : s_(s), rng_(s.seed), th
   double dsum = 0;
   for (double r : p.radius) dsum += 2 * r;
   depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
+  if (resume) depth_ = resume->scalar("run/slab_depth");  // as summed in the first run's particle order
   for (auto& b : bodies_) b.set_slab_depth(depth_);
   dem_ = std::make_unique<DemSolver<D>>(std::move(p), MaterialTable(s), box, domain_walls(s), s.wall_material, g, ds);
   if (!bodies_.empty()) dem_->attach_bodies(&bodies_, frame_);
-  bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
-  if (any_settle) settle();
-  assign_bands();
-  if (s.gas) make_gas();
+  if (resume) {
+    dem_->load_state(*resume);
+    for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].load_state(*resume, "bodies/" + bodies_[b].name() + "/");
+    steps_ = static_cast<std::uint64_t>(resume->integer("run/steps"));
+    std::istringstream rs(resume->read_text("run/random_state"));
+    rs >> rng_;
+    if (!rs) resume->fail("run/random_state is not a random-engine state");
+    std::vector<double> su;
+    resume->array("run/setup", su, 3);
+    setup_ = {static_cast<std::uint64_t>(su[0]), su[1], resume->scalar("run/wall/settle_seconds"), su[2] != 0};
+  } else {
+    bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
+    if (any_settle) settle();
+    assign_bands();
+  }
+  if (s.gas) make_gas(resume);
+}
+
+template <int D>
+void Simulation<D>::save_state(StateWriter& w) const {
+  w.integer("run/steps", static_cast<std::int64_t>(steps_));
+  w.scalar("run/time", time());
+  w.scalar("run/dem_time_step", dt_);
+  w.scalar("run/slab_depth", depth_);
+  std::ostringstream rs;
+  rs << rng_;
+  w.write_text("run/random_state", rs.str());
+  w.array("run/setup", std::vector<double>{static_cast<double>(setup_.settle_steps), setup_.settle_time,
+                                           setup_.settled ? 1.0 : 0.0});
+  w.scalar("run/wall/settle_seconds", setup_.settle_wall);  // wall-clock entries live under run/wall/
+  const GasRunStats& g = gas_stats_;
+  w.array("run/gas_stats", std::vector<double>{static_cast<double>(g.steps), static_cast<double>(g.unconverged),
+                                               static_cast<double>(g.simple_iterations),
+                                               static_cast<double>(g.linear_iterations),
+                                               static_cast<double>(g.max_simple_iterations), g.max_residual, g.max_cfl});
+  dem_->save_state(w);
+  for (const auto& b : bodies_) b.save_state(w, "bodies/" + b.name() + "/");
+  if (gas_) gas_->save_state(w);
 }
 
 template <int D>
@@ -89,13 +130,10 @@ GasGrid<D> gas_grid(const Scene& s, double mean_diameter) {
 }
 
 template <int D>
-void Simulation<D>::make_gas() {
+void Simulation<D>::make_gas(const StateReader* resume) {
   const GasSpec& gs = *s_.gas;
   auto& p = dem_->particles();
-  double dsum = 0;
-  for (double r : p.radius) dsum += 2 * r;
-  const double dmean = p.size() ? dsum / p.size() : 0;
-  GasGrid<D> grid = gas_grid<D>(s_, dmean);
+  GasGrid<D> grid = gas_grid<D>(s_, depth_);  // 2-D: the particles' slab depth
   GasSettings gset;
   sub_ = gas_substeps(s_, dt_);
   gset.dt = sub_ * dt_;
@@ -129,6 +167,19 @@ void Simulation<D>::make_gas() {
     ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
     ibm_->update(bodies_, *gas_);
     coupling_->set_solid_fraction(&ibm_->cell_alpha());
+  }
+  if (resume) {  // the gas as it was; the particles' drag came with the DEM state
+    gas_->load_state(*resume);
+    std::vector<double> g;
+    resume->array("run/gas_stats", g, 7);
+    gas_stats_.steps = static_cast<std::uint64_t>(g[0]);
+    gas_stats_.unconverged = static_cast<std::uint64_t>(g[1]);
+    gas_stats_.simple_iterations = static_cast<std::uint64_t>(g[2]);
+    gas_stats_.linear_iterations = static_cast<std::uint64_t>(g[3]);
+    gas_stats_.max_simple_iterations = static_cast<int>(g[4]);
+    gas_stats_.max_residual = g[5];
+    gas_stats_.max_cfl = g[6];
+    return;
   }
   // The gas at rest over the (settled) bed, and the forces it exerts.
   gas_->initialize(coupling_->void_fraction(p));

@@ -198,6 +198,44 @@ SectionProperties section_properties(const SolidShape& shape, double h) {
   return s;
 }
 
+template <int D>
+void RigidBody<D>::save_state(StateWriter& w, const std::string& at) const {
+  w.array(at + "position", std::vector<Vec<D>>{X_});
+  w.array(at + "velocity", std::vector<Vec<D>>{v_});
+  w.array(at + "angular_velocity", std::vector<Spin<D>>{w_});
+  w.array(at + "rotation", std::vector<double>(R_.begin(), R_.end()));
+  w.array(at + "quaternion", std::vector<double>(q_.begin(), q_.end()));
+  w.array(at + "angular_momentum", std::vector<Vec<3>>{L_});
+  w.array(at + "forces", std::vector<Vec<D>>{gas_force, contact_force});
+  w.array(at + "torques", std::vector<Spin<D>>{gas_torque, contact_torque});
+}
+
+template <int D>
+void RigidBody<D>::load_state(const StateReader& r, const std::string& at) {
+  std::vector<Vec<D>> x, v, f;
+  std::vector<Spin<D>> om, t;
+  std::vector<double> R, q;
+  std::vector<Vec<3>> L;
+  r.array(at + "position", x, 1);
+  r.array(at + "velocity", v, 1);
+  r.array(at + "angular_velocity", om, 1);
+  r.array(at + "rotation", R, 9);
+  r.array(at + "quaternion", q, 4);
+  r.array(at + "angular_momentum", L, 1);
+  r.array(at + "forces", f, 2);
+  r.array(at + "torques", t, 2);
+  X_ = x[0];
+  v_ = v[0];
+  w_ = om[0];
+  std::copy(R.begin(), R.end(), R_.begin());
+  std::copy(q.begin(), q.end(), q_.begin());
+  L_ = L[0];
+  gas_force = f[0];
+  contact_force = f[1];
+  gas_torque = t[0];
+  contact_torque = t[1];
+}
+
 template class RigidBody<2>;
 template class RigidBody<3>;
 

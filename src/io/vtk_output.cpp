@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "ibdem/util/error.hpp"
 
@@ -217,6 +218,42 @@ void FrameSeries::write_pvd() const {
     if (!o) throw RunError(tmp.string() + ": cannot write the series");
   }
   fs::rename(tmp, path);
+}
+
+void FrameSeries::save_state(StateWriter& w) const {
+  std::vector<double> t;
+  std::vector<std::int64_t> part;
+  std::string files;
+  for (const auto& e : entries_) {
+    t.push_back(e.t);
+    part.push_back(e.part);
+    files += e.group + " " + e.file + "\n";
+  }
+  w.array("output/frames/time", t);
+  w.array("output/frames/part", part);
+  w.write_text("output/frames/files", files);
+  w.array("output/frames/counts", std::vector<std::int64_t>{static_cast<std::int64_t>(particle_frames_),
+                                                            static_cast<std::int64_t>(gas_frames_),
+                                                            static_cast<std::int64_t>(body_frames_)});
+}
+
+void FrameSeries::load_state(const StateReader& r) {
+  std::vector<double> t;
+  std::vector<std::int64_t> part, counts;
+  r.array("output/frames/time", t);
+  r.array("output/frames/part", part, t.size());
+  r.array("output/frames/counts", counts, 3);
+  std::istringstream files(r.read_text("output/frames/files"));
+  entries_.clear();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    Entry e{t[k], "", static_cast<int>(part[k]), ""};
+    if (!(files >> e.group >> e.file)) r.fail("output/frames/files lists fewer frames than output/frames/time");
+    entries_.push_back(e);
+  }
+  particle_frames_ = static_cast<std::size_t>(counts[0]);
+  gas_frames_ = static_cast<std::size_t>(counts[1]);
+  body_frames_ = static_cast<std::size_t>(counts[2]);
+  write_pvd();
 }
 
 template void FrameSeries::write_particles<2>(double, const Particles<2>&);

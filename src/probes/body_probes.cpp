@@ -65,6 +65,8 @@ class BodyProbe final : public Probe<D> {
   }
   void flush() override { w_.flush(); }
   Summary summary() const override { return w_.summary(); }
+  void save_state(StateWriter& w, const std::string& at) const override { w_.save_state(w, at); }
+  void load_state(const StateReader& r, const std::string& at) override { w_.load_state(r, at); }
 
  private:
   std::size_t b_;
@@ -140,6 +142,8 @@ class AnnulusProbe final : public Probe<D> {
   }
   void flush() override { w_.flush(); }
   Summary summary() const override { return w_.summary(); }
+  void save_state(StateWriter& w, const std::string& at) const override { w_.save_state(w, at); }
+  void load_state(const StateReader& r, const std::string& at) override { w_.load_state(r, at); }
 
  private:
   // Volume of each half inside the domain, by a midpoint rule on a grid of
@@ -202,6 +206,21 @@ class ResidenceProbe final : public Probe<D> {
   Summary summary() const override {
     Summary s = {{"I", index_}, {"t_mean", mean_}};
     return s;
+  }
+  void save_state(StateWriter& w, const std::string& at) const override {
+    w_.save_state(w, at);
+    w.array(at + "residence_times", ts_);
+    w.array(at + "clock", std::vector<double>{last_, index_, mean_, started_ ? 1.0 : 0.0});
+  }
+  void load_state(const StateReader& r, const std::string& at) override {
+    w_.load_state(r, at);
+    r.array(at + "residence_times", ts_);
+    std::vector<double> c;
+    r.array(at + "clock", c, 4);
+    last_ = c[0];
+    index_ = c[1];
+    mean_ = c[2];
+    started_ = c[3] != 0;
   }
 
  private:

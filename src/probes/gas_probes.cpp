@@ -18,6 +18,8 @@ class SeriesProbe : public Probe<D> {
   void open(const std::string& dir) override { w_.open(dir + "/" + this->spec_.name + ".csv", cols_); }
   void flush() override { w_.flush(); }
   Summary summary() const override { return w_.summary(); }
+  void save_state(StateWriter& w, const std::string& at) const override { w_.save_state(w, at); }
+  void load_state(const StateReader& r, const std::string& at) override { w_.load_state(r, at); }
 
  protected:
   SeriesWriter w_;

@@ -16,16 +16,14 @@ class TraceProbe final : public Probe<D> {
   using Probe<D>::Probe;
   void open(const std::string& dir) override {
     const auto& ids = this->spec_.ids;
-    writers_.resize(1);
     std::vector<std::string> cols = {"t", "id", "x", "y"};
     if (D == 3) cols.push_back("z");
     cols.insert(cols.end(), {"vx", "vy"});
     if (D == 3) cols.push_back("vz");
     cols.insert(cols.end(), {"wx", "wy", "wz"});
-    writers_[0].open(dir + "/" + this->spec_.name + ".csv", cols);
+    w_.open(dir + "/" + this->spec_.name + ".csv", cols);
     // Per-id summaries when several particles are traced.
-    per_id_.resize(ids.size());
-    for (std::size_t k = 0; k < ids.size(); ++k) per_id_[k].resize(cols.size());
+    if (per_id_.empty()) per_id_.assign(ids.size(), std::vector<double>(2 * cols.size(), 0.0));
     cols_ = cols;
   }
   void sample(double t, const ProbeInput<D>& in) override {
@@ -46,16 +44,34 @@ class TraceProbe final : public Probe<D> {
         row.push_back(0.0);
         row.push_back(p.w[i]);
       }
-      writers_[0].row(row);
-      auto& acc = per_id_[k];
+      w_.row(row);
+      auto& acc = per_id_[k];  // last, sum of each column
       for (std::size_t c = 0; c < row.size(); ++c) {
-        acc[c].first = row[c];
-        acc[c].second += row[c];
+        acc[2 * c] = row[c];
+        acc[2 * c + 1] += row[c];
       }
       ++samples_;
     }
   }
-  void flush() override { writers_[0].flush(); }
+  void flush() override { w_.flush(); }
+  void save_state(StateWriter& w, const std::string& at) const override {
+    w_.save_state(w, at);
+    std::vector<double> acc;
+    for (const auto& a : per_id_) acc.insert(acc.end(), a.begin(), a.end());
+    w.array(at + "per_id", acc);
+    w.integer(at + "samples", static_cast<std::int64_t>(samples_));
+  }
+  void load_state(const StateReader& r, const std::string& at) override {
+    w_.load_state(r, at);
+    std::vector<double> acc;
+    const std::size_t n = this->spec_.ids.size();
+    r.array(at + "per_id", acc);
+    if (n == 0 || acc.size() % n != 0) r.fail(at + "per_id does not match the traced ids");
+    per_id_.assign(n, {});
+    for (std::size_t k = 0; k < n; ++k)
+      per_id_[k].assign(acc.begin() + k * (acc.size() / n), acc.begin() + (k + 1) * (acc.size() / n));
+    samples_ = static_cast<std::size_t>(r.integer(at + "samples"));
+  }
   Summary summary() const override {
     Summary s;
     const auto& ids = this->spec_.ids;
@@ -63,16 +79,16 @@ class TraceProbe final : public Probe<D> {
     for (std::size_t k = 0; k < ids.size(); ++k)
       for (std::size_t c = 2; c < cols_.size(); ++c) {
         const std::string suffix = ids.size() > 1 ? "_id" + std::to_string(ids[k]) : "";
-        s.emplace_back(cols_[c] + "_final" + suffix, n > 0 ? per_id_[k][c].first : std::nan(""));
-        s.emplace_back(cols_[c] + "_mean" + suffix, n > 0 ? per_id_[k][c].second / n : std::nan(""));
+        s.emplace_back(cols_[c] + "_final" + suffix, n > 0 ? per_id_[k][2 * c] : std::nan(""));
+        s.emplace_back(cols_[c] + "_mean" + suffix, n > 0 ? per_id_[k][2 * c + 1] / n : std::nan(""));
       }
     return s;
   }
 
  private:
-  std::vector<SeriesWriter> writers_;
+  SeriesWriter w_;
   std::vector<std::string> cols_;
-  std::vector<std::vector<std::pair<double, double>>> per_id_;
+  std::vector<std::vector<double>> per_id_;
   std::size_t samples_ = 0;
 };
 
@@ -96,6 +112,8 @@ class RelativeHeightProbe final : public Probe<D> {
     w_.row({t, dh});
   }
   void flush() override { w_.flush(); }
+  void save_state(StateWriter& w, const std::string& at) const override { w_.save_state(w, at); }
+  void load_state(const StateReader& r, const std::string& at) override { w_.load_state(r, at); }
   Summary summary() const override { return w_.summary(); }
 
  private:
@@ -148,6 +166,14 @@ class VelocityHistogramProbe final : public Probe<D> {
                 {"samples", static_cast<double>(samples_)}};
   }
   Summary summary() const override { return summary_; }
+  void save_state(StateWriter& w, const std::string& at) const override {
+    w.array(at + "velocity_sum", sum_);
+    w.integer(at + "samples", static_cast<std::int64_t>(samples_));
+  }
+  void load_state(const StateReader& r, const std::string& at) override {
+    r.array(at + "velocity_sum", sum_);
+    samples_ = static_cast<std::size_t>(r.integer(at + "samples"));
+  }
 
  private:
   std::string path_;

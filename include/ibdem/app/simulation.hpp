@@ -17,6 +17,7 @@
 #include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/probes/probe.hpp"
 #include "ibdem/scene/scene.hpp"
+#include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
 
@@ -38,7 +39,13 @@ struct SetupReport {
 template <int D>
 class Simulation {
  public:
-  Simulation(const Scene& s, int threads);
+  // With `resume`, the state comes from a checkpoint instead of insertion
+  // and settling (its scene must be this scene: run.cpp checks).
+  Simulation(const Scene& s, int threads, const StateReader* resume = nullptr);
+
+  // The whole state (checkpoint.h5): clock, random state, particles and
+  // contacts, bodies, gas; continuing from it is bit-identical.
+  void save_state(StateWriter& w) const;
 
   // Pluviates the particles under gravity, gas off, until at rest.
   void settle();
@@ -58,6 +65,7 @@ class Simulation {
   const PeriodicFrame<D>& frame() const { return frame_; }
   // Simulated time since the end of set-up (s).
   double time() const { return static_cast<double>(steps_) * dt_; }
+  std::uint64_t steps() const { return steps_; }  // DEM steps since the end of set-up
   double body_seconds() const { return body_seconds_; }
   // 2-D slab depth ([domain] depth or the mean particle diameter).
   double slab_depth() const { return depth_; }
@@ -73,7 +81,7 @@ class Simulation {
   std::mt19937_64 rng_;
   int threads_ = 1;
   double dt_ = 0;
-  void make_gas();
+  void make_gas(const StateReader* resume);
   void make_bodies();
   // Step 2 of the procedure, before each DEM step: prescribed bodies to
   // their pose at t + dt; free bodies by Eqs. 28-29 with the last forces.

@@ -11,8 +11,13 @@
 #include "ibdem/dem/walls.hpp"
 #include "ibdem/ibm/periodic_images.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
+#include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
+
+// The particles of a checkpoint (dem_state.cpp), in their stored order.
+template <int D>
+void load_particles(const StateReader& r, Particles<D>& p);
 
 struct DemSettings {
   double dt = 0;
@@ -60,6 +65,12 @@ class DemSolver {
   double elastic_energy() const;   // stored in Hertz normal springs (2/5 F d) and tangential springs
   // Largest overlap / smaller radius seen in the last force evaluation.
   double max_overlap_ratio() const { return max_overlap_; }
+
+  // The whole state a restart needs to continue bit for bit: particles in
+  // their current order with forces, the neighbor list and its build
+  // positions, every contact history, body candidates, drag (dem_state.cpp).
+  void save_state(StateWriter& w) const;
+  void load_state(const StateReader& r);
 
   // Index of each particle id (ids are 0..N-1).
   std::uint32_t index_of(std::int64_t id) const { return index_of_id_[id]; }

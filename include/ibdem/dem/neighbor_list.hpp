@@ -42,6 +42,11 @@ class NeighborList {
   // Positions at the last build (for the displacement test fused into the drift).
   const std::vector<Vec<D>>& build_positions() const { return x_build_; }
   int builds() const { return builds_; }
+  // A checkpoint's list (the CSR arrays above are set directly).
+  void restore(std::vector<Vec<D>> x_build, int builds) {
+    x_build_ = std::move(x_build);
+    builds_ = builds;
+  }
 
   // CSR: the pairs of particle i are [offset[i], offset[i+1]).
   std::vector<std::uint32_t> offset, partner;

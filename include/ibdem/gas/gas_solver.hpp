@@ -33,6 +33,7 @@
 
 #include "ibdem/gas/boundary.hpp"
 #include "ibdem/gas/grid.hpp"
+#include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
 
@@ -125,6 +126,11 @@ class GasSolver {
   const std::vector<std::size_t>& solved_faces(int a) const { return solved_[a]; }
   const std::vector<std::size_t>& interior_cells() const { return cells_; }
 
+  // Every field that carries over between steps (checkpoints, gas_state.cpp);
+  // load_state replaces initialize().
+  void save_state(StateWriter& w) const;
+  void load_state(const StateReader& r);
+
   double total_mass() const;               // sum eps_e rho V_cell, kg
   double drive_gradient() const { return drive_dpdx_; }  // Pa/m along the drive axis
   std::uint64_t steps() const { return steps_; }
@@ -148,6 +154,9 @@ class GasSolver {
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
   void update_drive();
   void check_finite() const;
+  // Every field a checkpoint carries, with its name (gas_state.cpp).
+  template <typename Self, typename F>
+  static void for_each_state_field(Self& self, F&& f);
 
   GasGrid<D> g_;
   GasSettings s_;

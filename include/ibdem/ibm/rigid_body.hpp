@@ -15,6 +15,7 @@
 #include <string>
 
 #include "ibdem/geometry/solid_shape.hpp"
+#include "ibdem/util/state_archive.hpp"
 #include "ibdem/util/vec.hpp"
 
 namespace ibdem {
@@ -90,6 +91,10 @@ class RigidBody {
   // Forces of the last gas step and contact evaluation (probes, Eqs. 28-29).
   Vec<D> gas_force = Vec<D>::zero(), contact_force = Vec<D>::zero();
   Spin<D> gas_torque = spin_zero<D>(), contact_torque = spin_zero<D>();
+
+  // Pose, velocities, momentum and last forces, under `prefix` (checkpoints).
+  void save_state(StateWriter& w, const std::string& prefix) const;
+  void load_state(const StateReader& r, const std::string& prefix);
 
   Vec<3> to_body(const Vec<D>& x) const {
     const Vec<D> r = x - X_;

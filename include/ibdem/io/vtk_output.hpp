@@ -11,6 +11,7 @@
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
+#include "ibdem/util/state_archive.hpp"
 
 class vtkXMLWriter;
 
@@ -33,6 +34,10 @@ class FrameSeries {
   template <int D>
   void write_bodies(double t, const std::vector<RigidBody<D>>& bodies);
   std::size_t frames() const { return particle_frames_; }
+  // Checkpoints: the frames listed so far. A resumed series continues the
+  // numbering and the .pvd from there (later frames are overwritten).
+  void save_state(StateWriter& w) const;
+  void load_state(const StateReader& r);
 
  private:
   struct Entry {

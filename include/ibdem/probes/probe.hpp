@@ -13,6 +13,7 @@
 #include "ibdem/ibm/periodic_images.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/scene/scene.hpp"
+#include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
 
@@ -21,18 +22,27 @@ using Summary = std::vector<std::pair<std::string, double>>;
 // A CSV file with running final and mean values of each numeric column.
 class SeriesWriter {
  public:
+  // Writes the header; after load_state(), keeps the header and the rows the
+  // checkpoint had counted instead, and appends after them.
   void open(const std::string& path, std::vector<std::string> columns);
   void row(const std::vector<double>& values);
   void flush() { out_.flush(); }
   // "<column>_final" and "<column>_mean" for every column but t.
   Summary summary(const std::string& suffix = "") const;
+  void save_state(StateWriter& w, const std::string& at) const;
+  void load_state(const StateReader& r, const std::string& at);
 
  private:
+  bool resumed_ = false;
   std::ofstream out_;
   std::vector<std::string> cols_;
   std::vector<double> last_, sum_;
   std::size_t rows_ = 0;
 };
+
+// Cuts a text file to its first n lines (a resumed run drops the rows
+// written after its checkpoint). Throws InputError if it has fewer.
+void keep_first_lines(const std::string& path, std::size_t n);
 
 // What a probe may look at.
 template <int D>
@@ -55,6 +65,10 @@ class Probe {
   virtual void finish(double t, const ProbeInput<D>& in) {}
   virtual Summary summary() const = 0;
   virtual void flush() {}
+  // Checkpoints: what the probe has accumulated, under `at`. load_state()
+  // comes before open(), which then continues the file where it was.
+  virtual void save_state(StateWriter& w, const std::string& at) const = 0;
+  virtual void load_state(const StateReader& r, const std::string& at) = 0;
 
  protected:
   ProbeSpec spec_;

@@ -1,0 +1,69 @@
+#pragma once
+// checkpoint.h5: the run's state (util/state_archive.hpp) in an HDF5 file.
+//
+// The writer fills `<path>.tmp` and renames it over `<path>` only once the
+// file is complete and closed, so a crash during a write never destroys the
+// last good checkpoint. Each array is a dataset (rows x width, doubles or
+// int64; large ones deflated), text a fixed-length string; the root carries
+// a format version and a checksum (FNV-1a over every entry's name, shape and
+// bytes, in name order), which the reader verifies before anything is used:
+// a truncated or altered file is refused with a message naming it.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ibdem/util/state_archive.hpp"
+
+namespace ibdem {
+
+class CheckpointWriter final : public StateWriter {
+ public:
+  explicit CheckpointWriter(std::string path);
+  ~CheckpointWriter() override;  // without commit(): removes the temporary file
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+
+  void write(const std::string& name, const std::vector<double>& v, std::size_t width) override;
+  void write(const std::string& name, const std::vector<std::int64_t>& v, std::size_t width) override;
+  void write_text(const std::string& name, const std::string& text) override;
+  // Writes the checksum, closes and renames; throws RunError on I/O failure.
+  void commit();
+
+ private:
+  struct File;
+  std::unique_ptr<File> f_;
+};
+
+class CheckpointReader final : public StateReader {
+ public:
+  // Reads and verifies the whole file; throws InputError naming it if it
+  // is missing, not HDF5, truncated, of another format or fails its checksum.
+  explicit CheckpointReader(std::string path);
+  ~CheckpointReader() override;
+
+  std::vector<double> read_doubles(const std::string& name, std::size_t width) const override;
+  std::vector<std::int64_t> read_integers(const std::string& name) const override;
+  std::string read_text(const std::string& name) const override;
+  bool has(const std::string& name) const override;
+  [[noreturn]] void fail(const std::string& what) const override;
+  const std::string& path() const { return path_; }
+  // Every entry's name, in order (tests compare checkpoints entry by entry).
+  std::vector<std::string> names() const;
+  // An entry as bytes: its kind, row width and data (exact comparisons).
+  std::string bytes(const std::string& name) const;
+
+ private:
+  struct Entry {
+    std::vector<double> d;
+    std::vector<std::int64_t> i;
+    std::string text;
+    std::size_t width = 1;
+    char kind = 'd';  // d, i or t
+  };
+  const Entry& entry(const std::string& name, char kind) const;
+  std::string path_;
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace ibdem

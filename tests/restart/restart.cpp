@@ -1,0 +1,221 @@
+// Checkpoints and --resume (interface.md "checkpoint.h5"; issue 5): a run
+// to T and a run to T/2 resumed to T give bit-identical states, probe files
+// and frames; an interrupted run (SIGTERM) writes a checkpoint, exits 130
+// and continues to the same end; bad checkpoints are refused with exit 2.
+//
+// Tolerance: none. With the same thread count every sum runs in the same
+// order, so any difference at all is a state the checkpoint did not carry.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "ibdem/io/checkpoint_file.hpp"
+#include "ibdem/util/error.hpp"
+#include "ibdem_command.hpp"
+
+namespace fs = std::filesystem;
+using ibdem::CheckpointReader;
+
+namespace {
+
+const std::string kScene2 = std::string(IBDEM_TEST_DATA) + "/restart/restart_2d.toml";
+const std::string kScene3 = std::string(IBDEM_TEST_DATA) + "/restart/restart_3d.toml";
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ibdem_restart_" + std::to_string(getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d.string();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CommandResult run(const std::string& scene, const std::string& out, const std::string& extra) {
+  return run_ibdem("run " + scene + " --out " + out + " --quiet " + extra);
+}
+
+// Every entry of two checkpoints, byte for byte; returns the names that differ.
+std::vector<std::string> differing_entries(const std::string& a, const std::string& b) {
+  const CheckpointReader ra(a), rb(b);
+  std::vector<std::string> diff;
+  REQUIRE(ra.names() == rb.names());
+  for (const auto& n : ra.names()) {
+    if (n == "run/scene_file" || n.rfind("run/wall/", 0) == 0) continue;  // where and how long, not what
+    const bool same = ra.bytes(n) == rb.bytes(n);
+    if (!same) diff.push_back(n);
+  }
+  return diff;
+}
+
+// What a user reads: probe files, gas log, series and the last frames.
+void require_same_outputs(const std::string& a, const std::string& b) {
+  for (const auto& e : fs::directory_iterator(fs::path(a) / "probes")) {
+    INFO(e.path().filename().string());
+    CHECK(slurp(e.path()) == slurp(fs::path(b) / "probes" / e.path().filename()));
+  }
+  for (const char* f : {"gas_steps.csv", "series.pvd"}) {
+    INFO(f);
+    CHECK(slurp(fs::path(a) / f) == slurp(fs::path(b) / f));
+  }
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(a) / "frames")) {
+    INFO(e.path().filename().string());
+    CHECK(slurp(e.path()) == slurp(fs::path(b) / "frames" / e.path().filename()));
+    ++frames;
+  }
+  CHECK(frames >= 5);
+}
+
+std::string report(const std::string& dir) { return slurp(fs::path(dir) / "report.json"); }
+
+void require_identical_restart(const std::string& scene, const std::string& tag, const std::string& half,
+                               int threads) {
+  const std::string th = "--threads " + std::to_string(threads);
+  const std::string full = fresh_dir(tag + "_full"), split = fresh_dir(tag + "_split");
+  REQUIRE(run(scene, full, th).code == 0);
+  const auto first = run(scene, split, th + " --end-time " + half);
+  REQUIRE(first.code == 0);
+  const auto second = run(scene, split, th + " --resume");
+  INFO(second.out);
+  REQUIRE(second.code == 0);
+  CHECK(report(split).find("\"resumed_from\": null") == std::string::npos);
+  const auto diff = differing_entries(full + "/checkpoint.h5", split + "/checkpoint.h5");
+  for (const auto& d : diff) UNSCOPED_INFO("differs: " << d);
+  CHECK(diff.empty());
+  require_same_outputs(full, split);
+}
+
+}  // namespace
+
+TEST_CASE("2-D: a run to T equals a run to T/2 resumed to T, bit for bit", "[restart]") {
+  SECTION("one thread") { require_identical_restart(kScene2, "2d_t1", "2e-3", 1); }
+  SECTION("two threads") { require_identical_restart(kScene2, "2d_t2", "2e-3", 2); }
+}
+
+TEST_CASE("3-D with free and rotating bodies and a driven gas: resumed = uninterrupted", "[restart]") {
+  require_identical_restart(kScene3, "3d_t1", "1.5e-3", 1);
+}
+
+TEST_CASE("SIGTERM writes a checkpoint, exits 130, and --resume reaches the same end", "[restart]") {
+  const std::string full = fresh_dir("sig_full"), cut = fresh_dir("sig_cut");
+  REQUIRE(run(kScene2, full, "--threads 1").code == 0);
+  // The same scene asked to run much longer, stopped once its first
+  // periodic checkpoint (t = 1 ms) exists.
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(99);
+    execl(IBDEM_BINARY, IBDEM_BINARY, "run", kScene2.c_str(), "--out", cut.c_str(), "--quiet", "--threads", "1",
+          "--end-time", "0.05", static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(fs::path(cut) / "checkpoint.h5") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  REQUIRE(WIFEXITED(st));
+  CHECK(WEXITSTATUS(st) == 130);
+  const std::string rep = report(cut);
+  CHECK(rep.find("\"status\": \"interrupted\"") != std::string::npos);
+  CHECK(rep.find("--resume` continues") != std::string::npos);
+  CHECK_FALSE(fs::exists(fs::path(cut) / "checkpoint.h5.tmp"));
+  const double t_cut = CheckpointReader(cut + "/checkpoint.h5").scalar("run/time");
+  INFO("interrupted at t = " << t_cut);
+  REQUIRE(t_cut < 4e-3);  // the signal came before the 4 ms the comparison run ends at
+  // `ibdem run --resume DIR` finds its scene in the checkpoint.
+  const auto res = run_ibdem("run --resume " + cut + " --quiet --threads 1 --end-time 4e-3");
+  INFO(res.out);
+  REQUIRE(res.code == 0);
+  CHECK(differing_entries(full + "/checkpoint.h5", cut + "/checkpoint.h5").empty());
+  require_same_outputs(full, cut);
+}
+
+TEST_CASE("bad checkpoints are refused with exit 2 and a message naming the file", "[restart]") {
+  const std::string good = fresh_dir("good");
+  REQUIRE(run(kScene2, good, "--threads 1 --end-time 1e-3").code == 0);
+  const fs::path ck = fs::path(good) / "checkpoint.h5";
+  const std::string bytes = slurp(ck);
+  REQUIRE(bytes.size() > 10000);
+  auto resume_with = [&](const std::string& name, const std::string& content) {
+    const std::string d = fresh_dir(name);
+    fs::copy(good, d, fs::copy_options::recursive);
+    std::ofstream(fs::path(d) / "checkpoint.h5", std::ios::binary | std::ios::trunc) << content;
+    return run(kScene2, d, "--threads 1 --resume");
+  };
+  SECTION("truncated") {
+    const auto r = resume_with("truncated", bytes.substr(0, bytes.size() / 2));
+    INFO(r.out);
+    CHECK(r.code == 2);
+    CHECK(r.out.find("checkpoint.h5") != std::string::npos);
+    CHECK(r.out.find("no state can be resumed") != std::string::npos);
+  }
+  SECTION("one byte altered in the data") {
+    std::string bad = bytes;
+    // The middle of the file lies in the particle arrays' data.
+    for (std::size_t k = bad.size() / 2; k < bad.size() / 2 + 8; ++k) bad[k] = static_cast<char>(bad[k] ^ 0x5a);
+    const auto r = resume_with("altered", bad);
+    INFO(r.out);
+    CHECK(r.code == 2);
+    CHECK(r.out.find("checkpoint.h5") != std::string::npos);
+  }
+  SECTION("not HDF5") {
+    const auto r = resume_with("text", "not a checkpoint\n");
+    CHECK(r.code == 2);
+    CHECK(r.out.find("not a readable HDF5 file") != std::string::npos);
+  }
+  SECTION("missing") {
+    const std::string d = fresh_dir("missing");
+    const auto r = run(kScene2, d, "--resume");
+    CHECK(r.code == 2);
+    CHECK(r.out.find("no checkpoint here") != std::string::npos);
+  }
+  SECTION("written by another scene") {
+    const std::string other = fresh_dir("other");
+    REQUIRE(run(kScene3, other, "--threads 1 --end-time 2e-4").code == 0);
+    const auto r = run(kScene2, other, "--threads 1 --resume");
+    INFO(r.out);
+    CHECK(r.code == 2);
+    CHECK(r.out.find("written by another scene") != std::string::npos);
+  }
+  SECTION("a folder without --resume") {
+    const auto r = run_ibdem("run " + good);
+    CHECK(r.code == 2);
+    CHECK(r.out.find("--resume") != std::string::npos);
+  }
+}
+
+TEST_CASE("a checkpoint write that does not finish leaves the last good one", "[restart]") {
+  const std::string d = fresh_dir("writer");
+  fs::create_directories(d);
+  const std::string path = d + "/checkpoint.h5";
+  {
+    ibdem::CheckpointWriter w(path);
+    w.array("a", std::vector<double>{1.0, 2.0, 3.0});
+    w.write_text("t", "first");
+    w.commit();
+  }
+  {
+    ibdem::CheckpointWriter w(path);  // e.g. a failure while writing: destroyed without commit()
+    w.array("a", std::vector<double>{9.0});
+  }
+  CHECK_FALSE(fs::exists(path + ".tmp"));
+  const CheckpointReader r(path);
+  CHECK(r.read_doubles("a", 1) == std::vector<double>{1.0, 2.0, 3.0});
+  CHECK(r.read_text("t") == "first");
+  std::vector<std::int64_t> ints;
+  CHECK_THROWS_AS(r.array("missing", ints), ibdem::InputError);
+}
