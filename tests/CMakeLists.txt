@@ -59,3 +59,5 @@ ibdem_test(unit_render SOURCES unit/render.cpp LIBS VTK::IOImage VTK::CommonData
 add_dependencies(unit_render ibdem)
 ibdem_test(unit_restart SOURCES restart/restart.cpp LIBS ibdem_io TIMEOUT 600)
 add_dependencies(unit_restart ibdem)
+ibdem_test(regression_quick_scenes SOURCES regression/quick_scenes.cpp TIMEOUT 900)
+add_dependencies(regression_quick_scenes ibdem)
