@@ -29,7 +29,8 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CGAL 5.5 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
-             RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources)
+             RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources
+             ChartsCore RenderingContext2D RenderingContextOpenGL2)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 if(IBDEM_TESTS)
@@ -75,12 +76,14 @@ add_library(ibdem_render STATIC ${IBDEM_RENDER_SOURCES})
 target_include_directories(ibdem_render PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ibdem_render PUBLIC PkgConfig::OSMESA
                       PRIVATE VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
-                      VTK::RenderingFreeType VTK::IOImage VTK::IOXML VTK::FiltersSources VTK::CommonDataModel)
+                      VTK::RenderingFreeType VTK::IOImage VTK::IOXML VTK::FiltersSources VTK::CommonDataModel
+                      VTK::ChartsCore VTK::RenderingContext2D VTK::RenderingContextOpenGL2 tomlplusplus::tomlplusplus)
 foreach(sym glXGetProcAddressARB glXGetProcAddress glXGetCurrentDisplay glXQueryVersion glXGetClientString)
   target_link_options(ibdem_render INTERFACE "LINKER:--export-dynamic-symbol=${sym}")
 endforeach()
 set(IBDEM_RENDER_MODULES VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
-    VTK::RenderingFreeType VTK::IOImage VTK::FiltersSources)
+    VTK::RenderingFreeType VTK::IOImage VTK::FiltersSources VTK::ChartsCore VTK::RenderingContext2D
+    VTK::RenderingContextOpenGL2)
 
 add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE PkgConfig::OSMESA ibdem_render ibdem_app)

@@ -10,6 +10,7 @@
 
 #include "ibdem/app/run.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
+#include "ibdem/render/probe_plots.hpp"
 #include "ibdem/render/render_run.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
@@ -28,6 +29,8 @@ usage:
   ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume]
   ibdem check SCENE.toml          validate, print the set-up and the stability report, run nothing
   ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]
+  ibdem plot DIR [DIR2 ...] [--probe NAME] [--columns a,b] [--out FILE.png] [--width W --height H]
+             [--labels L1,L2] [--title T]
   ibdem geometry FILE.stl [--units mm]
   ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
   ibdem --version | --help | --help-scene
@@ -38,6 +41,16 @@ render options:
   --width W --height H   image size in pixels (default: 1280 x 720)
   --backend osmesa       headless OpenGL (the default; egl is not in this version)
   writes DIR/renders/frame_NNNNNN.png
+
+plot options (probe CSVs as charts, docs/plots.md):
+  --probe NAME    plot only this probe (default: every probe of the first DIR)
+  --columns a,b   the columns to draw against t (default: chosen per probe type)
+  --out FILE.png  the image (with --probe; default: DIR/renders/plot_<probe>.png)
+  --width W --height H   image size in pixels (default: 1280 x 720)
+  --labels L1,L2  legend names of the run folders (default: the folder names)
+  --title T       the chart title (default: probe name and type)
+  several DIRs: the same probe of each run on one plot, one line per run,
+  into the first DIR as renders/plot_<probe>_overlay.png
 
 run options:
   --out DIR       output folder (default: runs/<scene name>)
@@ -134,6 +147,43 @@ int cmd_render(const std::vector<std::string>& a) {
   return ibdem::kExitDone;
 }
 
+std::vector<std::string> split_list(const std::string& opt, const std::string& v) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = v.find(',', start);
+    out.push_back(v.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (out.back().empty()) bad_option(opt + " " + v + ": expected names separated by commas, none empty");
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+int cmd_plot(const std::vector<std::string>& a) {
+  ibdem::render::PlotOptions o;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
+      return a[++i];
+    };
+    if (a[i] == "--probe") o.probe = value();
+    else if (a[i] == "--columns") { const std::string v = value(); o.columns = split_list("--columns", v); }
+    else if (a[i] == "--out") o.out = value();
+    else if (a[i] == "--width") { const std::string v = value(); o.width = static_cast<int>(parse_count("--width", v, 64, 8192)); }
+    else if (a[i] == "--height") { const std::string v = value(); o.height = static_cast<int>(parse_count("--height", v, 64, 8192)); }
+    else if (a[i] == "--labels") { const std::string v = value(); o.labels = split_list("--labels", v); }
+    else if (a[i] == "--title") o.title = value();
+    else if (!a[i].empty() && a[i][0] == '-') bad_option("plot: unknown option " + a[i]);
+    else o.dirs.push_back(a[i]);
+  }
+  if (o.dirs.empty()) bad_option("plot: no run folder given");
+  const auto r = ibdem::render::plot_probes(o, &std::cout);
+  std::cout << "ibdem: " << r.plots.size() << " plot(s) written";
+  if (!r.skipped.empty()) std::cout << ", " << r.skipped.size() << " probe(s) skipped";
+  std::cout << "\n";
+  return ibdem::kExitDone;
+}
+
 // The STL pipeline's report (stl_surface.hpp); exit 0 if the surface can
 // bound an immersed body, else the problems as bad input (exit 2).
 int cmd_geometry(const std::vector<std::string>& a) {
@@ -205,6 +255,7 @@ int main(int argc, char** argv) {
     if (cmd == "check") return cmd_check(rest);
     if (cmd == "geometry") return cmd_geometry(rest);
     if (cmd == "render") return cmd_render(rest);
+    if (cmd == "plot") return cmd_plot(rest);
     if (cmd == "study")
       throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
     bad_option("unknown command '" + cmd + "'");

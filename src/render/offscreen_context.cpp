@@ -8,8 +8,11 @@
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkWindowToImageFilter.h>
 
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include "ibdem/util/error.hpp"
@@ -101,6 +104,20 @@ std::string OffscreenContext::description() const {
     return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
   };
   return "OSMesa: " + str(0x1F01 /*GL_RENDERER*/) + ", OpenGL " + str(0x1F02 /*GL_VERSION*/);
+}
+
+void write_window_png(vtkGenericOpenGLRenderWindow* window, const std::string& png, const std::string& what) {
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(png.c_str());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !std::filesystem::is_regular_file(png))
+    throw RunError(what + ": " + png + ": cannot write the PNG");
 }
 
 }  // namespace ibdem::render

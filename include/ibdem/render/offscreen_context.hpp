@@ -34,4 +34,9 @@ class OffscreenContext {
   int width_, height_;
 };
 
+// Reads back the window's colour buffer (RGB, the back buffer of the last
+// Render) and writes it as a PNG; RunError naming `what` and the file if it
+// cannot be written.
+void write_window_png(vtkGenericOpenGLRenderWindow* window, const std::string& png, const std::string& what);
+
 }  // namespace ibdem::render
