@@ -112,7 +112,7 @@ struct PlotSpec {
   std::string title;
   std::vector<Line> lines;
   bool bars = false;
-  double bar_lo = 0, bar_hi = 0;  // bars: the outer bin edges (the x range)
+  double bar_lo = 0, bar_hi = 0;  // histograms: the outer bin edges
   AxisLayout x, y[2];
   int legend_h = 2, legend_v = 3;  // vtkChartLegend::RIGHT, TOP
   bool legend_inside = true;       // false: no free corner, the legend goes right of the plot
@@ -310,7 +310,14 @@ PlotSpec series_plot(const std::string& name, const ProbeEntry& e, const ProbeDa
           l.x.push_back(row[0]);
           l.y.push_back(v * info[k].scale);
         }
-        if (finite_any(l.y)) s.lines.push_back(std::move(l));
+        if (!finite_any(l.y)) continue;
+        if (info[k].displacement && o.columns.empty()) {  // by default only where the body moves
+          double lo = INFINITY, hi = -INFINITY;
+          for (double v : l.y)
+            if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+          if (!(hi - lo > 1e-9)) continue;
+        }
+        s.lines.push_back(std::move(l));
       }
     }
   }
@@ -361,13 +368,14 @@ PlotSpec series_plot(const std::string& name, const ProbeEntry& e, const ProbeDa
   return s;
 }
 
-// A step of 1, 2, 2.5 or 5 x 10^k giving about `target` intervals.
+// The step of 1, 2, 2.5 or 5 x 10^k nearest to span / target (in log).
 double nice_step(double span, double target) {
   const double raw = span / std::max(1.0, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 2.5, 5.0})
-    if (m * mag >= raw * 0.999) return m * mag;
-  return 10 * mag;
+  double best = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (std::abs(std::log(m * mag / raw)) < std::abs(std::log(best / raw))) best = m * mag;
+  return best;
 }
 
 std::string number(double v, int decimals, bool scientific) {
@@ -417,9 +425,10 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
           if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   };
   range(0, true, s.x.lo, s.x.hi);
-  if (s.bars) {
-    s.x.lo = s.bar_lo;
-    s.x.hi = s.bar_hi;
+  if (s.result.histogram) {  // the outer bin edges, and a little room
+    const double pad = 0.02 * (s.bar_hi - s.bar_lo);
+    s.x.lo = s.bar_lo - pad;
+    s.x.hi = s.bar_hi + pad;
   }
   if (!(s.x.hi > s.x.lo)) {
     const double d = s.x.lo == 0 ? 1.0 : 0.05 * std::abs(s.x.lo);
@@ -427,12 +436,12 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
     s.x.hi += d;
   }
   {  // ends within 2% of a tick snap out to it (0 .. 3.9998 ms -> 0 .. 4 ms)
-    const double step = nice_step(s.x.hi - s.x.lo, width / 150.0), tol = 0.02 * (s.x.hi - s.x.lo);
+    const double step = nice_step(s.x.hi - s.x.lo, width / 140.0), tol = 0.02 * (s.x.hi - s.x.lo);
     const double lo = std::floor(s.x.lo / step) * step, hi = std::ceil(s.x.hi / step) * step;
     if (s.x.lo - lo < tol) s.x.lo = lo;
     if (hi - s.x.hi < tol) s.x.hi = hi;
   }
-  make_ticks(s.x, width / 150.0);
+  make_ticks(s.x, width / 140.0);
   for (int a = 0; a < 2; ++a) {
     AxisLayout& y = s.y[a];
     PlotAxis& pa = a == 0 ? s.result.left : s.result.right;
@@ -465,7 +474,7 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
       y.lo -= d;
       y.hi += d;
     }
-    make_ticks(y, height / 110.0);
+    make_ticks(y, height / 100.0);
   }
   if (s.lines.size() < 2) return;
   // The legend box as a fraction of the plot area, roughly.
@@ -527,6 +536,7 @@ class ChartRenderer {
     chart->GetTitleProperties()->SetColor(0, 0, 0);
     chart->GetTitleProperties()->BoldOn();
     chart->SetBarWidthFraction(0.9f);
+    chart->SetHiddenAxisBorder(px(45));  // room for the last x label on the right
     auto style = [&](vtkAxis* a, const std::string& title, const AxisLayout& lay) {
       a->SetTitle(title);
       a->SetBehavior(vtkAxis::FIXED);
