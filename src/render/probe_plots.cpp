@@ -512,9 +512,9 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
     }
     if (count < best_count) best = c, best_count = count;
   }
-  s.legend_h = corners[best][0];
-  s.legend_v = corners[best][1];
   s.legend_inside = best_count == 0;
+  s.legend_h = s.legend_inside ? corners[best][0] : 2;  // outside: right of the plot, at the top
+  s.legend_v = s.legend_inside ? corners[best][1] : 3;
 }
 
 class ChartRenderer {
@@ -581,7 +581,7 @@ class ChartRenderer {
       p->SetInputData(table, 0, 1);
       const unsigned char* c = kPalette[i % 10];
       p->SetColor(c[0], c[1], c[2], 255);
-      p->SetWidth(s.bars ? 1.0f : static_cast<float>(std::max(1.5, 2.5 * k)));
+      p->SetWidth(s.bars ? 1.0f : static_cast<float>(std::max(2.0, 2.5 * k)));
       p->SetLabel(l.label);
       if (l.axis == 1) {
         p->GetPen()->SetLineType(vtkPen::DASH_LINE);
@@ -725,7 +725,13 @@ PlotRun plot_probes(const PlotOptions& o, std::ostream* log) {
     s.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (log) {
       *log << "ibdem: plot " << s.result.probe << " -> " << s.result.png << " (" << s.lines.size()
-           << (s.lines.size() == 1 ? " line" : " lines") << "; x: " << s.result.x.title
+           << (s.lines.size() == 1 ? " line" : " lines");
+      if (s.lines.size() > 1) {
+        std::vector<std::string> labels;
+        for (const auto& l : s.lines) labels.push_back(l.label);
+        *log << ": " << join(labels, ", ");
+      }
+      *log << "; x: " << s.result.x.title
            << "; y: " << s.result.left.title;
       if (!s.result.right.title.empty()) *log << "; right y: " << s.result.right.title;
       *log << "; " << s.result.seconds << " s)\n";

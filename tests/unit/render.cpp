@@ -7,10 +7,6 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkSmartPointer.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +14,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "png_image.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,27 +46,9 @@ const fs::path& tiny_run() {
   return dir;
 }
 
-struct Pixels {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;  // 3 bytes per pixel
-};
+using Pixels = ibdem::test::PngImage;
 
-Pixels read_png(const fs::path& p) {
-  vtkNew<vtkPNGReader> r;
-  r->SetFileName(p.c_str());
-  r->Update();
-  vtkImageData* img = r->GetOutput();
-  Pixels px;
-  int dims[3];
-  img->GetDimensions(dims);
-  px.width = dims[0];
-  px.height = dims[1];
-  const int nc = img->GetNumberOfScalarComponents();
-  const auto* data = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (long i = 0; i < static_cast<long>(px.width) * px.height; ++i)
-    for (int c = 0; c < 3; ++c) px.rgb.push_back(data[i * nc + std::min(c, nc - 1)]);
-  return px;
-}
+Pixels read_png(const fs::path& p) { return ibdem::test::read_png_image(p.string()); }
 
 struct Census {
   std::size_t distinct = 0, lit = 0, warm = 0, gas_blue = 0, gas_pale = 0;
