@@ -368,12 +368,12 @@ PlotSpec series_plot(const std::string& name, const ProbeEntry& e, const ProbeDa
   return s;
 }
 
-// The step of 1, 2, 2.5 or 5 x 10^k nearest to span / target (in log).
+// The step of 1, 2 or 5 x 10^k nearest to span / target (in log).
 double nice_step(double span, double target) {
   const double raw = span / std::max(1.0, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double best = mag;
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+  for (double m : {1.0, 2.0, 5.0, 10.0})
     if (std::abs(std::log(m * mag / raw)) < std::abs(std::log(best / raw))) best = m * mag;
   return best;
 }
@@ -394,12 +394,14 @@ void make_ticks(AxisLayout& a, double target) {
   const double m = std::max(std::abs(a.lo), std::abs(a.hi));
   const bool sci = m >= 1e6 || m < 1e-3;
   const int lead = static_cast<int>(std::floor(std::log10(step) + 1e-9));
-  const bool quarter = std::abs(step / std::pow(10.0, lead) - 2.5) < 1e-6;
-  const int decimals = sci ? static_cast<int>(std::floor(std::log10(m) + 1e-9)) - lead + (quarter ? 1 : 0)
-                           : std::max(0, -lead + (quarter ? 1 : 0));
+  const int decimals = sci ? static_cast<int>(std::floor(std::log10(m) + 1e-9)) - lead : std::max(0, -lead);
   a.ticks.clear();
   a.labels.clear();
-  for (double t = std::ceil(a.lo / step - 1e-9) * step; t <= a.hi + 1e-9 * step; t += step) {
+  const double first = std::ceil(a.lo / step - 1e-9);
+  const double count = std::floor(a.hi / step + 1e-9) - first;
+  if (!(count >= 0 && count < 200)) return;  // not finite, or no room for the digits: no ticks
+  for (int i = 0; i <= static_cast<int>(count); ++i) {
+    const double t = (first + i) * step;
     const double v = std::abs(t) < 1e-9 * step ? 0.0 : t;
     a.ticks.push_back(v);
     a.labels.push_back(number(v, decimals, sci));
@@ -517,12 +519,16 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
   s.legend_v = s.legend_inside ? corners[best][1] : 3;
 }
 
+// Fonts and lines grow with the image: 1 at 1280 x 720 (the geometric mean,
+// so that a wide, low plot keeps readable labels).
+double size_factor(int width, int height) { return std::sqrt(static_cast<double>(width) * height / (1280.0 * 720.0)); }
+
 class ChartRenderer {
  public:
-  ChartRenderer(int w, int h) : ctx_(w, h), h_(h) { ctx_.attach(window_); }
+  ChartRenderer(int w, int h) : ctx_(w, h), k_(size_factor(w, h)) { ctx_.attach(window_); }
 
   void render(const PlotSpec& s, const fs::path& png) {
-    const double k = h_ / 720.0;
+    const double k = k_;
     auto px = [&](double v) { return std::max(8, static_cast<int>(std::lround(v * k))); };
     vtkNew<vtkRenderer> ren;
     ren->SetBackground(1, 1, 1);
@@ -606,7 +612,7 @@ class ChartRenderer {
  private:
   OffscreenContext ctx_;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
-  int h_;
+  double k_;
 };
 
 }  // namespace
@@ -707,7 +713,7 @@ PlotRun plot_probes(const PlotOptions& o, std::ostream* log) {
                                   : (fs::path(runs.front().dir) / "renders" /
                                      ("plot_" + name + (runs.size() > 1 ? "_overlay" : "") + ".png"))
                                         .string();
-    lay_out(s, o.width, o.height, std::max(8, static_cast<int>(std::lround(17.0 * o.height / 720))));
+    lay_out(s, o.width, o.height, std::max(8, static_cast<int>(std::lround(17.0 * size_factor(o.width, o.height)))));
     specs.push_back(std::move(s));
   }
   if (specs.empty()) return result;
