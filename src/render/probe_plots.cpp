@@ -660,7 +660,10 @@ PlotRun plot_probes(const PlotOptions& o, std::ostream* log) {
     if (log) *log << "ibdem: plot " << name << ": skipped, " << why << "\n";
   };
   for (const auto& name : names) {
-    const ProbeEntry& e = *runs.front().find(name);
+    ProbeEntry e = *runs.front().find(name);
+    std::string e_dir = runs.front().dir;
+    for (const auto& r : runs)  // the type from a run whose scene lists the probe
+      if (const ProbeEntry* re = r.find(name); e.type.empty() && re && !re->type.empty()) e = *re, e_dir = r.dir;
     ProbeData d;
     std::vector<std::string> notes;
     bool missing_elsewhere = false;
@@ -671,10 +674,9 @@ PlotRun plot_probes(const PlotOptions& o, std::ostream* log) {
         missing_elsewhere = true;
         break;
       }
-      if (re->type != e.type)
-        throw InputError("plot: probe " + name + " is a " + (e.type.empty() ? "probe of unknown type" : e.type) +
-                         " in " + runs.front().dir + " but a " + (re->type.empty() ? "probe of unknown type" : re->type) +
-                         " in " + r.dir);
+      if (re->type != e.type && !re->type.empty())  // "": a CSV the scene does not list
+        throw InputError("plot: probe " + name + " is a " + e.type + " in " + e_dir + " but a " + re->type + " in " +
+                         r.dir + "; overlay probes of one type");
       const fs::path csv = fs::path(r.dir) / "probes" / (name + ".csv");
       if (!fs::is_regular_file(csv)) {
         notes.push_back(r.dir + " has no probes/" + name + ".csv (a summary-only probe, or the run wrote none)");

@@ -202,6 +202,23 @@ TEST_CASE("plot two runs: one line per run, in two colours, with a legend", "[un
   }
 }
 
+TEST_CASE("plot two runs without --probe: the probes of the first run, skipped where the other lacks them",
+          "[unit][plots]") {
+  const fs::path a = make_run("full", +1), b = make_run("short", -1);
+  write(b / "scene.resolved.toml", probe_entry("rise", "relative_height"));
+  for (const char* f : {"annulus.csv", "speeds.csv", "mass.csv"}) fs::remove(b / "probes" / f);
+  fs::remove(a / "renders" / "plot_rise_overlay.png");
+  const auto r = run_ibdem("plot " + a.string() + " " + b.string() + " --width 400 --height 300");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("plot annulus: skipped, not a probe of " + b.string()) != std::string::npos);
+  CHECK(r.out.find("2 lines: full, short") != std::string::npos);
+  CHECK(r.out.find("1 plot(s) written, 4 probe(s) skipped") != std::string::npos);
+  const PngImage im = read_png_image((a / "renders" / "plot_rise_overlay.png").string());
+  CHECK(im.width == 400);
+  CHECK(locate(im, kOrange).all > 100);
+}
+
 TEST_CASE("plot an annulus: the void fractions on the left axis, the body displacement on the right", "[unit][plots]") {
   const fs::path run = make_run("moving", +1);
   const auto r = run_ibdem("plot " + run.string() + " --probe annulus --width 800 --height 500");
@@ -307,9 +324,13 @@ TEST_CASE("plot: bad input exits 2 with a message", "[unit][plots]") {
   write(cols / "probes" / "rise.csv", "t,dh\n0,0\n0.05,1e-3\n0.1,2e-3,7\n");
   write(three / "scene.resolved.toml", probe_entry("point", "gas_point"));
   write(three / "probes" / "point.csv", "t,p,rho,ux,uy,void_fraction\n0,1e5,1.2,0,0,0.4\n0.1,1e5,1.2,0.1,0.1,0.5\n");
+  fs::create_directories(kRoot / "empty");
+  const fs::path typed = make_run("typed", +1);
+  write(typed / "scene.resolved.toml", probe_entry("rise", "gas_mass"));
   const std::string g = run.string();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"plot " + (kRoot / "no_such_run").string(), "no_such_run: no such run folder"},
+      {"plot " + (kRoot / "empty").string(), "empty has no probes"},
       {"plot " + g + " " + (kRoot / "missing").string() + " --probe rise", "missing: no such run folder"},
       {"plot " + g + " --probe nope", "--probe nope: " + g + " has no such probe; its probes are: rise, annulus"},
       {"plot " + bad.string(), "rise.csv:3: column dh: 'abc' is not a number"},
@@ -317,6 +338,8 @@ TEST_CASE("plot: bad input exits 2 with a message", "[unit][plots]") {
       {"plot " + g + " --probe rise --columns height", "--columns height: " + g + "/probes/rise.csv has no such column"},
       {"plot " + g + " --probe rise --columns t", "that is the x axis"},
       {"plot " + three.string() + " --probe point --columns p,rho,ux", "a plot has two y axes"},
+      {"plot " + g + " " + three.string() + " --probe point", "--probe point: " + g + " has no such probe"},
+      {"plot " + g + " " + typed.string() + " --probe rise", "rise is a relative_height in " + g + " but a gas_mass in"},
       {"plot " + g + " " + other.string() + " --probe rise --labels one", "--labels has 1 label(s) for 2 run folder(s)"},
       {"plot " + g + " --out x.png", "--out needs --probe NAME"},
       {"plot " + g + " --probe rise --out x.jpg", "expected a file name ending in .png"},
