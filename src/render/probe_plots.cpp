@@ -150,11 +150,12 @@ bool finite_any(const std::vector<double>& v) {
   return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-double max_abs(const std::vector<Line>& lines, bool x, int axis = -1) {
+// The largest |y| of the lines on an axis.
+double max_abs(const std::vector<Line>& lines, int axis) {
   double m = 0;
   for (const auto& l : lines)
-    if (axis < 0 || l.axis == axis)
-      for (double v : x ? l.x : l.y)
+    if (l.axis == axis)
+      for (double v : l.y)
         if (std::isfinite(v)) m = std::max(m, std::abs(v));
   return m;
 }
@@ -324,24 +325,27 @@ PlotSpec series_plot(const std::string& name, const ProbeEntry& e, const ProbeDa
   if (s.lines.empty()) return s;  // no finite value: skipped by the caller
 
   // Times below a second in ms.
-  auto time_unit = [](const std::vector<Line>& lines, bool x, int ax, std::string& unit) {
-    if (unit != "s") return 1.0;
-    if (max_abs(lines, x, ax) < 1.0) {
-      unit = "ms";
-      return 1e3;
-    }
-    return 1.0;
+  // Times in ms where they stay below a second: on the x axis the plotted
+  // span (a run resumed at 5 s still shows ms), on a y axis the values.
+  auto time_unit = [](double size, std::string& unit) {
+    if (unit != "s" || !(size < 1.0)) return 1.0;
+    unit = "ms";
+    return 1e3;
   };
   ColumnInfo xi = column_info(e.type, xcol);
   if (xcol == "t") xi.unit = "s";
-  const double xs = time_unit(s.lines, true, -1, xi.unit);
+  double x_lo = INFINITY, x_hi = -INFINITY;
+  for (const auto& l : s.lines)
+    for (double v : l.x)
+      if (std::isfinite(v)) x_lo = std::min(x_lo, v), x_hi = std::max(x_hi, v);
+  const double xs = time_unit(x_hi - x_lo, xi.unit);
   for (auto& l : s.lines)
     for (double& v : l.x) v *= xs;
   s.result.x.title = xcol + (xi.unit.empty() ? "" : " (" + xi.unit + ")");
 
   for (int a = 0; a < static_cast<int>(units.size()); ++a) {
     std::string unit = units[a];
-    const double ys = time_unit(s.lines, false, a, unit);
+    const double ys = time_unit(max_abs(s.lines, a), unit);
     for (auto& l : s.lines)
       if (l.axis == a)
         for (double& v : l.y) v *= ys;

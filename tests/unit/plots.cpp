@@ -354,3 +354,16 @@ TEST_CASE("plot: bad input exits 2 with a message", "[unit][plots]") {
     CHECK(r.out.find(message) != std::string::npos);
   }
 }
+
+TEST_CASE("plot: the time axis in ms when the span is below a second, else in s", "[unit][plots]") {
+  const fs::path run = kRoot / "times";
+  fs::remove_all(run);
+  write(run / "scene.resolved.toml", probe_entry("late", "pressure_drop") + probe_entry("long", "pressure_drop"));
+  write(run / "probes" / "late.csv", "t,dp\n5.0,10\n5.05,12\n5.1,11\n");  // resumed at 5 s: 100 ms
+  write(run / "probes" / "long.csv", "t,dp\n0,10\n1.0,12\n2.0,11\n");
+  const auto r = run_ibdem("plot " + run.string() + " --width 320 --height 200");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("plot_late.png (1 line; x: t (ms); y: pressure drop dp (Pa)") != std::string::npos);
+  CHECK(r.out.find("plot_long.png (1 line; x: t (s); y: pressure drop dp (Pa)") != std::string::npos);
+}
