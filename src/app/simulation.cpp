@@ -144,6 +144,7 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   gset.pressure = gs.pressure;
   gset.tolerance = gs.tolerance;
   gset.max_iterations = gs.max_iterations;
+  gset.divergence_residual = gs.divergence_residual;
   for (int a = 0; a < 3; ++a) gset.gravity[a] = s_.gravity[a];
   gset.vertical_axis = s_.vertical_axis();
   if (gs.has_drive) {

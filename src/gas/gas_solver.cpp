@@ -260,6 +260,7 @@ const GasStepStats& GasSolver<D>::step(const std::vector<double>& eps_e) {
     stats_.linear_iterations += correct_pressure();  // 5-6. Eq. A10, p = p* + p'
     ++stats_.iterations;
   }
+  if (!(stats_.residual <= s_.divergence_residual)) report_divergence();
   t0 = Clock::now();
   finish_step(true);  // 7, 9. the new state
   tm_.update += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -410,6 +411,31 @@ void GasSolver<D>::finish_step(bool advance_mass) {
       << dt / worst << " s";
     throw RunError(m.str());
   }
+}
+
+template <int D>
+void GasSolver<D>::report_divergence() const {
+  std::size_t where = cells_.front();
+  double worst = -1;
+  for (std::size_t c : cells_) {
+    const double r = std::abs(resid_[c]) / mass_old_[c];
+    if (!(r <= worst)) {  // NaN wins
+      worst = r;
+      where = c;
+      if (std::isnan(r)) break;
+    }
+  }
+  std::ostringstream m;
+  const auto i = g_.coords(where);
+  m << "gas step " << steps_ + 1 << ": the SIMPLE loop did not converge (continuity residual " << stats_.residual
+    << " after " << stats_.iterations << " pressure corrections, above [gas] divergence_residual = "
+    << s_.divergence_residual << "); worst in cell (";
+  for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
+  m << ") with p = " << p_[where] << " Pa, eps = " << eps_[where]
+    << ". Likely causes: a gas time step too large for the pressure waves or the drag (lower [gas] time_step), "
+       "a body moving too far per step, or boundary pressures far apart; raising [gas] max_iterations helps only "
+       "a slowly converging loop";
+  throw RunError(m.str());
 }
 
 template <int D>

@@ -315,6 +315,9 @@ class Loader {
     g.drag = r.string("drag");
     g.tolerance = r.number("tolerance");
     g.max_iterations = static_cast<int>(r.integer("max_iterations"));
+    g.divergence_residual = r.number("divergence_residual");
+    if (g.divergence_residual < g.tolerance)
+      r.fail("divergence_residual", "must not be below tolerance (" + std::to_string(g.tolerance) + ")");
     toml::table& gout = *out_.get("gas")->as_table();
     if (const toml::table* b = r.table("boundaries")) {
       toml::table ob;

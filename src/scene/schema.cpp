@@ -130,6 +130,7 @@ std::vector<TableSpec> build() {
       {"drag", T::String, "-", "\"di_felice\"", any, {"di_felice"}, "drag law (Eq. 5)"},
       {"tolerance", T::Number, "-", "1e-6", positive, {}, "continuity residual for the SIMPLE loop"},
       {"max_iterations", T::Integer, "-", "50", {1, 1.0e6}, {}, "SIMPLE iterations per gas step at most"},
+      {"divergence_residual", T::Number, "-", "1e-3", positive, {}, "a gas step ending its SIMPLE loop above this continuity residual stops the run (diverging)"},
       {"boundaries", T::Table, "-", "none", any, {}, "boundary condition of each non-periodic face", "gas.boundaries"},
       {"drive", T::Table, "-", "none", any, {}, "periodic flow held at a mass flow rate", "gas.drive"},
   }});

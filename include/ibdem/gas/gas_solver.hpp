@@ -44,6 +44,7 @@ struct GasSettings {
   double pressure = 101325;       // initial pressure at the top of the vertical axis, Pa
   double tolerance = 1e-6;        // relative mass residual per cell for the SIMPLE loop
   int max_iterations = 50;
+  double divergence_residual = 1e-3;  // above this after the loop: the step diverged, RunError
   std::array<double, 3> gravity{};
   int vertical_axis = 1;
   // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U.
@@ -154,6 +155,7 @@ class GasSolver {
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
   void update_drive();
   void check_finite() const;
+  [[noreturn]] void report_divergence() const;
   // Every field a checkpoint carries, with its name (gas_state.cpp).
   template <typename Self, typename F>
   static void for_each_state_field(Self& self, F&& f);

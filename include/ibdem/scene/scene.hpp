@@ -57,6 +57,7 @@ struct GasSpec {
   std::string drag = "di_felice";
   double tolerance = 1e-6;
   int max_iterations = 50;
+  double divergence_residual = 1e-3;
   std::array<GasBoundarySpec, 6> boundaries{};  // x_lower, x_upper, y_lower, ...
   bool has_drive = false;
   int drive_axis = 0;
