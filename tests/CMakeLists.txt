@@ -63,3 +63,5 @@ ibdem_test(regression_quick_scenes SOURCES regression/quick_scenes.cpp TIMEOUT 9
 add_dependencies(regression_quick_scenes ibdem)
 ibdem_test(unit_plots SOURCES unit/plots.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_plots ibdem)
+ibdem_test(stability SOURCES stability/stability.cpp LABEL stability TIMEOUT 600)
+add_dependencies(stability ibdem)

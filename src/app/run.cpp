@@ -102,6 +102,10 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   // Outputs the scene asks for that this version does not write yet: said
   // plainly in the report, never silently dropped.
   if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
+  if (sim.setup().relax_steps > 0)
+    warnings.push_back("particles started overlapping by up to " + std::to_string(sim.setup().overlap_initial) +
+                       " of the smaller radius; pushed apart over " + std::to_string(sim.setup().relax_steps) +
+                       " DEM steps (speeds capped) to " + std::to_string(sim.setup().overlap_relaxed) + " before t = 0");
   if (!sim.setup().settled)
     warnings.push_back("settling stopped after [dem] settle_max_time = " + std::to_string(s.dem.settle_max_time) +
                        " s before the particles came to rest (rms speed above settle_speed)");
@@ -323,7 +327,10 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   Json::Object setup;
   setup.integer("settle_steps", static_cast<std::int64_t>(sim.setup().settle_steps))
       .num("settle_time", sim.setup().settle_time)
-      .num("settle_wall_seconds", sim.setup().settle_wall);
+      .num("settle_wall_seconds", sim.setup().settle_wall)
+      .integer("relax_steps", static_cast<std::int64_t>(sim.setup().relax_steps))
+      .num("overlap_initial", sim.setup().overlap_initial)
+      .num("overlap_relaxed", sim.setup().overlap_relaxed);
   Json::Object r;
   r.str("scene", s.name)
       .str("status", res.status)

@@ -86,6 +86,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
     resume->array("run/setup", su, 3);
     setup_ = {static_cast<std::uint64_t>(su[0]), su[1], resume->scalar("run/wall/settle_seconds"), su[2] != 0};
   } else {
+    relax_overlaps();
     bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
     if (any_settle) settle();
     assign_bands();
@@ -321,6 +322,59 @@ void Simulation<D>::settle() {
   setup_.settle_steps = n;
   setup_.settle_time = n * dt_;
   setup_.settle_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int D>
+void Simulation<D>::relax_overlaps() {
+  constexpr double kDone = 1e-3;  // overlap / smaller radius: stores ~1e-5 of the energy at 1e-2
+  setup_.overlap_initial = setup_.overlap_relaxed = dem_->max_overlap_ratio();
+  if (setup_.overlap_initial <= kDone) return;
+  auto& p = dem_->particles();
+  std::vector<Vec<D>> v0(p.size());
+  std::vector<Spin<D>> w0(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    v0[p.id[i]] = p.v[i];
+    w0[p.id[i]] = p.w[i];
+  }
+  double rmin = 1e300;
+  for (double r : p.radius) rmin = std::min(rmin, r);
+  const double vcap = 1e-3 * rmin / dt_;
+  const double limit = dem_->max_overlap();
+  dem_->set_max_overlap(1e300);  // the start is known to overlap
+  for (auto& b : bodies_) b.stop();
+  for (auto& v : p.v) v = Vec<D>::zero();
+  for (auto& w : p.w) w = spin_zero<D>();
+  const std::uint64_t max_steps = static_cast<std::uint64_t>(s_.dem.settle_max_time / dt_);
+  std::uint64_t n = 0;
+  while (n < max_steps && dem_->max_overlap_ratio() > kDone) {
+    dem_->step();
+    ++n;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double s = norm(p.v[i]);
+      if (s > vcap) p.v[i] *= vcap / s;
+      if constexpr (D == 2) {
+        p.w[i] = std::clamp(p.w[i], -vcap / p.radius[i], vcap / p.radius[i]);
+      } else {
+        const double ws = norm(p.w[i]) * p.radius[i];
+        if (ws > vcap) p.w[i] *= vcap / ws;
+      }
+    }
+  }
+  setup_.relax_steps = n;
+  setup_.overlap_relaxed = dem_->max_overlap_ratio();
+  dem_->set_max_overlap(limit);
+  if (setup_.overlap_relaxed > limit)
+    throw InputError(s_.file + ": particles start overlapping by up to " + std::to_string(setup_.overlap_initial) +
+                     " of the smaller radius, and " + std::to_string(n) + " relaxation steps ([dem] settle_max_time) left " +
+                     std::to_string(setup_.overlap_relaxed) + ", above [dem] max_overlap = " + std::to_string(limit) +
+                     "; spread the particles of the [[particles]] file apart");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[i] = v0[p.id[i]];
+    p.w[i] = w0[p.id[i]];
+  }
+  for (auto& b : bodies_) b.set_time(0);
+  dem_->compute_forces();
+  dem_->reset_timings();
 }
 
 template <int D>

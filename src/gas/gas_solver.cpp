@@ -119,6 +119,13 @@ double GasSolver<D>::total_mass() const {
 // ---- boundary ghosts -------------------------------------------------------
 
 template <int D>
+double GasSolver<D>::boundary_pressure(const GasBoundary& bc) const {
+  if (bc.ramp_time <= 0) return bc.pressure;
+  const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;  // the end of the step being computed
+  return s_.pressure + (bc.pressure - s_.pressure) * std::min(1.0, t / bc.ramp_time);
+}
+
+template <int D>
 void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const {
   constexpr int G = GasGrid<D>::kGhost;
   for (int b = 0; b < D; ++b) {
@@ -133,9 +140,10 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) co
         else
           src = side == 0 ? k - 1 : n - k;  // mirror
         const bool fixed_p = pressure_bc && bc.type == GasFace::Pressure;
+        const double pb = fixed_p ? boundary_pressure(bc) : 0.0;
         detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
           const std::size_t s = idx + (src - ghost) * g_.stride[b];
-          f[idx] = fixed_p ? 2 * bc.pressure - f[s] : f[s];
+          f[idx] = fixed_p ? 2 * pb - f[s] : f[s];
         });
       }
     }

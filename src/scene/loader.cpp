@@ -337,7 +337,10 @@ class Loader {
           bs.velocity = rf.number("velocity");
           bs.ramp_time = rf.number("ramp_time");
         }
-        if (bs.type == "pressure") bs.pressure = rf.number("pressure");
+        if (bs.type == "pressure") {
+          bs.pressure = rf.number("pressure");
+          bs.ramp_time = rf.number("ramp_time");
+        }
         if (bs.type == "wall")
           if (auto wv = rf.numbers_opt("wall_velocity", s.dimensions)) {
           bs.wall_velocity = to3(*wv);

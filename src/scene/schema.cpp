@@ -145,7 +145,7 @@ std::vector<TableSpec> build() {
   s.push_back({"gas.boundaries.*", "One face of the gas domain.", {
       {"type", T::String, "-", "\"wall\"", any, {"mass_inflow", "outflow", "pressure", "wall", "slip"}, "boundary type"},
       {"velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density", "", {"mass_inflow"}},
-      {"ramp_time", T::Number, "s", "0.0", non_negative, {}, "the velocity rises linearly from 0 over this time (0: at once)", "", {"mass_inflow"}},
+      {"ramp_time", T::Number, "s", "0.0", non_negative, {}, "mass_inflow: the velocity rises linearly from 0 over this time; pressure: the pressure moves linearly from [gas] pressure to its value (0: at once)", "", {"mass_inflow", "pressure"}},
       {"pressure", T::Number, "Pa", "", positive, {}, "fixed pressure", "", {"pressure"}},
       {"wall_velocity", T::NumberArray, "m/s", "none", any, {}, "velocity of a sliding wall, tangential to it (default: at rest)", "", {"wall"}},
   }});

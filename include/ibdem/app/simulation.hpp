@@ -34,6 +34,9 @@ struct SetupReport {
   std::uint64_t settle_steps = 0;
   double settle_time = 0, settle_wall = 0;
   bool settled = true;
+  // Particles created overlapping (from files): pushed apart before t = 0.
+  std::uint64_t relax_steps = 0;
+  double overlap_initial = 0, overlap_relaxed = 0;  // largest overlap / smaller radius
 };
 
 template <int D>
@@ -49,6 +52,12 @@ class Simulation {
 
   // Pluviates the particles under gravity, gas off, until at rest.
   void settle();
+  // Pushes apart particles created overlapping by more than 0.1 % of the
+  // smaller radius: DEM steps with every speed capped so that no particle
+  // moves more than 1e-3 of the smallest radius per step (no explosion of the
+  // stored elastic energy), until the largest overlap is below 0.1 %; then
+  // the initial velocities are restored.
+  void relax_overlaps();
   // Assigns initial height bands (render.bands) from the current positions.
   void assign_bands();
 

@@ -54,6 +54,9 @@ class DemSolver {
   std::vector<Vec<D>>& external_force() { return f_ext_; }
 
   double time_step() const { return s_.dt; }
+  // The overlap (fraction of the smaller radius) that stops a step.
+  void set_max_overlap(double f) { s_.max_overlap = f; }
+  double max_overlap() const { return s_.max_overlap; }
   void set_gravity(const Vec<D>& g) { g_ = g; }
   const DemTimings& timings() const { return tm_; }
   void reset_timings() { tm_ = {}; }

@@ -18,7 +18,8 @@ enum class GasFace {
 struct GasBoundary {
   GasFace type = GasFace::Wall;
   double velocity = 0;                // MassInflow: superficial velocity into the domain, m/s
-  double ramp_time = 0;               // MassInflow: the velocity rises linearly from 0 over this time, s
+  double ramp_time = 0;               // MassInflow: the velocity rises linearly from 0 over this time, s;
+                                      // Pressure: the pressure moves linearly from the initial one
   double pressure = 0;                // Pressure: Pa
   std::array<double, 3> wall_velocity{};  // Wall: tangential velocity of the wall, m/s
 

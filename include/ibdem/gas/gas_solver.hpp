@@ -151,6 +151,8 @@ class GasSolver {
   // The new state from the converged fluxes (and, if advance_mass, Eq. A1).
   void finish_step(bool advance_mass);
   void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const;
+  // A pressure face's value at the end of the step being computed (its ramp).
+  double boundary_pressure(const GasBoundary& bc) const;
   void fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const;
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
   void update_drive();
