@@ -15,10 +15,15 @@
 #include "csv_data.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem_command.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using ibdem::test::slurp;
+
+std::string fresh_dir(const std::string& name) { return ibdem::test::fresh_dir("quick", name); }
 
 const fs::path kScenes = fs::path(IBDEM_SOURCE_DIR) / "scenes";
 
@@ -63,20 +68,6 @@ bool may_differ(const std::string& key) {
   std::getline(parts, part, '.');  // the table entry
   if (!entry || !std::getline(parts, part, '.')) return false;
   return fields.count(part) > 0;  // the key, or a key of its inline table (insert.upper)
-}
-
-std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ibdem_quick_" + std::to_string(getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d.string();
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void require_same_physics(const std::string& name) {
@@ -165,6 +156,14 @@ TEST_CASE("quick vibrated beds: relative height in air and vacuum; vacuum builds
       CHECK((rep.find("\"gas_time_step\": null") != std::string::npos) == vacuum);
       CHECK((rep.find("\"coupling\"") != std::string::npos) == !vacuum);
       CHECK(fs::exists(fs::path(out) / "gas_steps.csv") == !vacuum);
+      // Leave out what the scene does not need: in vacuum the report's
+      // timings hold no gas phase, and no gas frame is written.
+      CHECK((rep.find("\"gas_phases\"") != std::string::npos) == !vacuum);
+      CHECK((rep.find("\"gas\": {") != std::string::npos) == !vacuum);
+      bool gas_frame = false;
+      for (const auto& e : fs::directory_iterator(fs::path(out) / "frames"))
+        gas_frame = gas_frame || e.path().filename().string().rfind("gas_", 0) == 0;
+      CHECK(gas_frame == !vacuum);
     }
   }
 }

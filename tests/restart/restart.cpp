@@ -19,28 +19,19 @@
 #include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/util/error.hpp"
 #include "ibdem_command.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using ibdem::CheckpointReader;
 
 namespace {
 
+using ibdem::test::slurp;
+
+std::string fresh_dir(const std::string& name) { return ibdem::test::fresh_dir("restart", name); }
+
 const std::string kScene2 = std::string(IBDEM_TEST_DATA) + "/restart/restart_2d.toml";
 const std::string kScene3 = std::string(IBDEM_TEST_DATA) + "/restart/restart_3d.toml";
-
-std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ibdem_restart_" + std::to_string(getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d.string();
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 CommandResult run(const std::string& scene, const std::string& out, const std::string& extra) {
   return run_ibdem("run " + scene + " --out " + out + " --quiet " + extra);

@@ -17,26 +17,21 @@
 
 #include "csv_data.hpp"
 #include "ibdem_command.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ibdem::test::slurp;
 
 std::string dir_for(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ibdem_stability_" + std::to_string(getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
+  const std::string d = ibdem::test::fresh_dir("stability", name);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+constexpr double kPi = 3.14159265358979323846;
 
 // A number of report.json ("key": value), the first occurrence.
 double report_number(const std::string& report, const std::string& key) {
@@ -210,6 +205,9 @@ interval = 1e-4
     CHECK(std::isfinite(ibdem::test::num(row, "uy")));
   }
   const std::string rep = slurp(fs::path(d) / "out" / "report.json");
+  // No bodies: no immersed boundary, nothing of it in the report.
+  CHECK(rep.find("\"bodies\"") == std::string::npos);
+  CHECK(rep.find("alpha") == std::string::npos);
   const double ke = report_number(rep, "kinetic_energy_final");
   CHECK(std::isfinite(ke));
   // No particle can outrun the interstitial gas by much: 240 particles at
