@@ -66,26 +66,33 @@ file(GLOB_RECURSE IBDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_library(ibdem_app STATIC ${IBDEM_APP_SOURCES})
 target_link_libraries(ibdem_app PUBLIC ibdem_io ibdem_geometry ibdem_core)
 
-# Headless renders (docs/rendering.md): the only target that links OpenGL,
-# on an OSMesa context. OSMesa comes first among the link libraries so that
-# libOSMesa precedes libGL/libOpenGL in the binary's NEEDED list, and the GLX
-# entry points that GLEW asks for are answered by the binary itself.
+# Headless renders (docs/rendering.md): the only targets that link OpenGL.
+# ibdem_render_frames draws frames on whatever context the executable
+# provides; ibdem_render adds the OSMesa one. OSMesa comes first among the
+# link libraries so that libOSMesa precedes libGL/libOpenGL in the binary's
+# NEEDED list, and the GLX entry points that GLEW asks for are answered by
+# the binary itself (glx_shim.cpp).
+find_package(VTK 9.1 REQUIRED COMPONENTS FiltersCore IOOggTheora)
+set(IBDEM_RENDER_MODULES VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
+    VTK::RenderingFreeType VTK::IOImage VTK::FiltersSources VTK::FiltersCore VTK::IOOggTheora)
 file(GLOB_RECURSE IBDEM_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
-add_library(ibdem_render STATIC ${IBDEM_RENDER_SOURCES})
-target_include_directories(ibdem_render PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ibdem_render PUBLIC PkgConfig::OSMESA
-                      PRIVATE VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
-                      VTK::RenderingFreeType VTK::IOImage VTK::IOXML VTK::FiltersSources VTK::CommonDataModel)
+list(FILTER IBDEM_RENDER_SOURCES EXCLUDE REGEX "/(offscreen_context|egl_context|egl_main|glx_shim)\\.cpp$")
+add_library(ibdem_render_frames STATIC ${IBDEM_RENDER_SOURCES})
+target_include_directories(ibdem_render_frames PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(ibdem_render_frames PUBLIC ibdem_core
+                      PRIVATE ${IBDEM_RENDER_MODULES} VTK::IOXML VTK::CommonDataModel)
+# An object library: its objects go into the executable whether or not
+# anything names them (GLEW looks the shim up at run time).
+add_library(ibdem_render OBJECT src/render/offscreen_context.cpp src/render/glx_shim.cpp)
+target_link_libraries(ibdem_render PUBLIC PkgConfig::OSMESA ibdem_render_frames)
 foreach(sym glXGetProcAddressARB glXGetProcAddress glXGetCurrentDisplay glXQueryVersion glXGetClientString)
   target_link_options(ibdem_render INTERFACE "LINKER:--export-dynamic-symbol=${sym}")
 endforeach()
-set(IBDEM_RENDER_MODULES VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
-    VTK::RenderingFreeType VTK::IOImage VTK::FiltersSources)
 
 add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE PkgConfig::OSMESA ibdem_render ibdem_app)
 vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-vtk_module_autoinit(TARGETS ibdem ibdem_render MODULES ${IBDEM_RENDER_MODULES})
+vtk_module_autoinit(TARGETS ibdem ibdem_render ibdem_render_frames MODULES ${IBDEM_RENDER_MODULES})
 
 add_subdirectory(bench)
 

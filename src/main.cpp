@@ -32,13 +32,6 @@ usage:
   ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
   ibdem --version | --help | --help-scene
 
-render options:
-  --frame N       render frame N of DIR/series.pvd (default: the last)
-  --all           render every frame
-  --width W --height H   image size in pixels (default: 1280 x 720)
-  --backend osmesa       headless OpenGL (the default; egl is not in this version)
-  writes DIR/renders/frame_NNNNNN.png
-
 run options:
   --out DIR       output folder (default: runs/<scene name>)
   --end-time T    simulated time in s (default: [scene] end_time)
@@ -102,38 +95,6 @@ int cmd_check(const std::vector<std::string>& a) {
   return ibdem::kExitDone;
 }
 
-long parse_count(const std::string& opt, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || x < lo || x > hi)
-    bad_option(opt + " " + v + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
-  return x;
-}
-
-int cmd_render(const std::vector<std::string>& a) {
-  ibdem::render::RenderOptions o;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    auto value = [&]() -> std::string {
-      if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
-      return a[++i];
-    };
-    if (a[i] == "--frame") { const std::string v = value(); o.frame = parse_count("--frame", v, 0, 1L << 40); }
-    else if (a[i] == "--all") o.all = true;
-    else if (a[i] == "--width") { const std::string v = value(); o.width = static_cast<int>(parse_count("--width", v, 16, 8192)); }
-    else if (a[i] == "--height") { const std::string v = value(); o.height = static_cast<int>(parse_count("--height", v, 16, 8192)); }
-    else if (a[i] == "--backend") o.backend = value();
-    else if (a[i] == "--movie") bad_option("render: --movie is not part of this version yet");
-    else if (!a[i].empty() && a[i][0] == '-') bad_option("render: unknown option " + a[i]);
-    else if (o.dir.empty()) o.dir = a[i];
-    else bad_option("render: more than one run folder given (" + o.dir + ", " + a[i] + ")");
-  }
-  if (o.dir.empty()) bad_option("render: no run folder given");
-  if (o.all && o.frame) bad_option("render: give --frame N or --all, not both");
-  const auto frames = ibdem::render::render_run(o, &std::cout);
-  std::cout << "ibdem: rendered " << frames.size() << " frame(s) into " << o.dir << "/renders\n";
-  return ibdem::kExitDone;
-}
-
 // The STL pipeline's report (stl_surface.hpp); exit 0 if the surface can
 // bound an immersed body, else the problems as bad input (exit 2).
 int cmd_geometry(const std::vector<std::string>& a) {
@@ -188,7 +149,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-      std::cout << kUsage;
+      std::cout << kUsage << ibdem::render::kRenderHelp;
       return args.empty() ? ibdem::kExitBadInput : ibdem::kExitDone;
     }
     if (args[0] == "--version") {
@@ -204,7 +165,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(rest);
     if (cmd == "check") return cmd_check(rest);
     if (cmd == "geometry") return cmd_geometry(rest);
-    if (cmd == "render") return cmd_render(rest);
+    if (cmd == "render") return ibdem::render::render_command(rest);
     if (cmd == "study")
       throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
     bad_option("unknown command '" + cmd + "'");

@@ -57,3 +57,5 @@ ibdem_test(validation_cylinder_re40 SOURCES validation/cylinder_re40.cpp LIBS ib
 ibdem_test(unit_body_probes SOURCES unit/body_probes.cpp LIBS ibdem_geometry)
 ibdem_test(unit_render SOURCES unit/render.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_render ibdem)
+ibdem_test(unit_render_frame_content SOURCES unit/render_frame_content.cpp LIBS VTK::IOImage VTK::CommonDataModel)
+add_dependencies(unit_render_frame_content ibdem)

@@ -4,91 +4,23 @@
 // the gas colour map and the particles. The binary lists libOSMesa ahead of
 // libGL/libOpenGL among its NEEDED libraries (else: black images, no error).
 // A 3-D run renders its particles. Bad input exits 2.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkSmartPointer.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <set>
 #include <string>
 #include <vector>
 
+#include "render_images.hpp"
+
 namespace fs = std::filesystem;
+using namespace render_test;
 
 namespace {
 
-// Runs a command without DISPLAY; its exit code.
-int run(const std::string& args, const std::string& log) {
-  const std::string cmd = "env -u DISPLAY OMP_WAIT_POLICY=passive " + std::string(IBDEM_BINARY) + " " + args + " > " +
-                          log + " 2>&1";
-  const int s = std::system(cmd.c_str());
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// The tiny run, made once per test process.
 const fs::path& tiny_run() {
-  static const fs::path dir = [] {
-    fs::remove_all("render_test");
-    fs::create_directories("render_test");
-    const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene.toml";
-    REQUIRE(run("run " + scene + " --out render_test/run --threads 1 --quiet", "render_test/run_log.txt") == 0);
-    return fs::path("render_test/run");
-  }();
+  static const fs::path dir = tiny_run_in("render_test");
   return dir;
-}
-
-struct Pixels {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;  // 3 bytes per pixel
-};
-
-Pixels read_png(const fs::path& p) {
-  vtkNew<vtkPNGReader> r;
-  r->SetFileName(p.c_str());
-  r->Update();
-  vtkImageData* img = r->GetOutput();
-  Pixels px;
-  int dims[3];
-  img->GetDimensions(dims);
-  px.width = dims[0];
-  px.height = dims[1];
-  const int nc = img->GetNumberOfScalarComponents();
-  const auto* data = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (long i = 0; i < static_cast<long>(px.width) * px.height; ++i)
-    for (int c = 0; c < 3; ++c) px.rgb.push_back(data[i * nc + std::min(c, nc - 1)]);
-  return px;
-}
-
-struct Census {
-  std::size_t distinct = 0, lit = 0, warm = 0, gas_blue = 0, gas_pale = 0;
-};
-
-// Particles are warm (red, orange, pink, dark red: red well above blue);
-// the gas map runs from dark blue (blue above red) to pale yellow.
-Census census(const Pixels& px) {
-  Census c;
-  std::set<unsigned> colours;
-  for (std::size_t i = 0; i + 2 < px.rgb.size(); i += 3) {
-    const int r = px.rgb[i], g = px.rgb[i + 1], b = px.rgb[i + 2];
-    colours.insert(static_cast<unsigned>(r << 16 | g << 8 | b));
-    if (r + g + b > 90) ++c.lit;
-    if (r > b + 60 && r > 100 && !(g > 220 && b > 160)) ++c.warm;
-    if (b > r + 30 && b > 80) ++c.gas_blue;
-    if (r > 240 && g > 230 && b > 160 && b < 220) ++c.gas_pale;
-  }
-  c.distinct = colours.size();
-  return c;
 }
 
 }  // namespace
@@ -148,7 +80,7 @@ TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
       {"render " + dir.string() + " --frame 7", "--frame 7"},
       {"render " + dir.string() + " --width 0", "--width"},
       {"render " + dir.string() + " --colour red", "unknown option"},
-      {"render " + dir.string() + " --backend egl", "not built in this version"},
+      {"render " + dir.string() + " --backend egl", "ibdem-render-egl"},
       {"render", "no run folder"},
   };
   for (const auto& [args, message] : cases) {

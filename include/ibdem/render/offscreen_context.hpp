@@ -1,8 +1,9 @@
 #pragma once
-// A headless OpenGL context for VTK (docs/rendering.md): an OSMesa context
-// (core profile 3.2 or later) that a vtkGenericOpenGLRenderWindow draws
-// into. No X server and no DISPLAY are used. Only this library target
-// (ibdem_render) links OpenGL; the simulation core does not.
+// A headless OpenGL context for VTK (docs/rendering.md): a vtkGeneric-
+// OpenGLRenderWindow draws into it; no X server and no DISPLAY are used.
+// Each executable links one back end: `ibdem` OSMesa
+// (offscreen_context.cpp), `ibdem-render-egl` EGL surfaceless
+// (egl_context.cpp). Only the render targets link OpenGL.
 #include <memory>
 #include <string>
 
@@ -12,26 +13,22 @@ namespace ibdem::render {
 
 class OffscreenContext {
  public:
-  // Creates the context and its colour buffer of width x height pixels;
-  // throws RunError if OSMesa cannot make a core-profile 3.2+ context.
-  OffscreenContext(int width, int height);
-  ~OffscreenContext();
-  OffscreenContext(const OffscreenContext&) = delete;
-  OffscreenContext& operator=(const OffscreenContext&) = delete;
-
-  void make_current();
+  virtual ~OffscreenContext() = default;
+  virtual void make_current() = 0;
+  // "OSMesa: <GL_RENDERER>, OpenGL <GL_VERSION>" or "EGL: ..." (after make_current).
+  virtual std::string description() const = 0;
   // Connects the window to this context: its size, the make-current and
   // is-current requests, and VTK's one-time OpenGL initialisation.
-  void attach(vtkGenericOpenGLRenderWindow* window);
-  // "OSMesa: <GL_RENDERER>, OpenGL <GL_VERSION>" (after the first make_current).
-  std::string description() const;
-  int width() const { return width_; }
-  int height() const { return height_; }
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  int width_, height_;
+  void attach(vtkGenericOpenGLRenderWindow* window, int width, int height);
 };
+
+// This executable's back end ("osmesa" or "egl") and its context of
+// width x height pixels, made current; RunError if it cannot be made.
+const char* offscreen_backend();
+std::unique_ptr<OffscreenContext> make_offscreen_context(int width, int height);
+
+// The OpenGL entry points for VTK's GLEW (glx_shim.cpp): from the back end.
+using GlProc = void (*)();
+GlProc gl_proc_address(const char* name);
 
 }  // namespace ibdem::render
