@@ -59,3 +59,5 @@ ibdem_test(unit_render SOURCES unit/render.cpp LIBS VTK::IOImage VTK::CommonData
 add_dependencies(unit_render ibdem)
 ibdem_test(unit_render_frame_content SOURCES unit/render_frame_content.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_render_frame_content ibdem)
+ibdem_test(unit_render_3d SOURCES unit/render_3d.cpp LIBS VTK::IOImage VTK::CommonDataModel)
+add_dependencies(unit_render_3d ibdem)

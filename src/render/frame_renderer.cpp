@@ -5,6 +5,7 @@
 
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
+#include <vtkClipPolyData.h>
 #include <vtkCamera.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
@@ -13,6 +14,7 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -151,12 +153,34 @@ vtkSmartPointer<vtkPolyData> near_plane(vtkDataSet* p, int axis, double value) {
   return out;
 }
 
-// The bodies file's surfaces (3-D) or sections (2-D) as an actor of `ren`; null without bodies.
-vtkActor* add_bodies(vtkRenderer* ren, const fs::path& dir, const std::string& file) {
+// The bodies file's surfaces (3-D) or sections (2-D), clipped to `box`
+// (an infinite cylinder's surface is longer than the domain), as an actor
+// of `ren`; null without bodies.
+vtkActor* add_bodies(vtkRenderer* ren, const fs::path& dir, const std::string& file, const double* box) {
   if (file.empty()) return nullptr;
   auto bodies = read_part<vtkXMLPolyDataReader>(dir, file);
+  double b[6];
+  const double pad = 1e-6 * std::max({box[1] - box[0], box[3] - box[2], box[5] - box[4]});
+  for (int k = 0; k < 6; ++k) b[k] = box[k] + (k % 2 ? pad : -pad);
+  // Six planes, one at a time: a plane's value is linear, so the clip cuts
+  // long triangles exactly (a box function would drop those whose corners
+  // all lie outside).
+  vtkSmartPointer<vtkAlgorithm> last;
+  for (int k = 0; k < 6; ++k) {
+    vtkNew<vtkPlane> plane;
+    double origin[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+    origin[k / 2] = b[k];
+    normal[k / 2] = k % 2 ? -1 : 1;  // keeps the side inside the box
+    plane->SetOrigin(origin);
+    plane->SetNormal(normal);
+    vtkNew<vtkClipPolyData> clip;
+    if (last) clip->SetInputConnection(last->GetOutputPort());
+    else clip->SetInputData(bodies);
+    clip->SetClipFunction(plane);
+    last = clip;
+  }
   vtkNew<vtkPolyDataMapper> m;
-  m->SetInputData(bodies);
+  m->SetInputConnection(last->GetOutputPort());
   m->ScalarVisibilityOff();
   vtkNew<vtkActor> a;
   a->SetMapper(m);
@@ -268,6 +292,8 @@ void FrameRenderer::render(const fs::path& dir, const SeriesFrame& f, const Fram
     gas->GetBounds(b);
     grow(box, b);
   }
+  if (st.domain)  // the scene's domain: the same framing in every frame
+    for (int k = 0; k < 6; ++k) box[k] = (*st.domain)[k];
   if (box[0] > box[1])  // nothing to frame
     for (int k = 0; k < 6; ++k) box[k] = k % 2 ? 1 : 0;
   if (two_d) box[4] = box[5] = 0;
@@ -289,7 +315,7 @@ void FrameRenderer::render(const fs::path& dir, const SeriesFrame& f, const Fram
       add_gas(ren, gas, st, lift, true, side);
     }
     add_particles(ren, particles, st, true, side);
-    if (vtkActor* a = add_bodies(ren, dir, f.bodies)) {  // dark section lines on top
+    if (vtkActor* a = add_bodies(ren, dir, f.bodies, box)) {  // dark section lines on top
       a->SetPosition(0, 0, 2 * layer);
       a->GetProperty()->SetColor(0.05, 0.05, 0.05);
       a->GetProperty()->SetLineWidth(3.0);
@@ -316,7 +342,7 @@ void FrameRenderer::render(const fs::path& dir, const SeriesFrame& f, const Fram
       if (particles && !st.all_particles) shown = near_plane(particles, axis, value);
     }
     add_particles(ren, shown, st, false, side);
-    if (vtkActor* a = add_bodies(ren, dir, f.bodies)) {  // translucent surfaces
+    if (vtkActor* a = add_bodies(ren, dir, f.bodies, box)) {  // translucent surfaces
       a->GetProperty()->SetColor(0.75, 0.80, 0.90);
       a->GetProperty()->SetOpacity(0.25);
     }

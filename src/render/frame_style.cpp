@@ -68,6 +68,16 @@ void read_scene(const fs::path& file, FrameStyle& st) {
   if (const auto* m = t["materials"].as_table())
     for (auto&& [k, v] : *m) st.materials.emplace_back(k.str());
   st.dimensions = static_cast<int>(t["scene"]["dimensions"].value<int64_t>().value_or(0));
+  const auto* lo = t["domain"]["lower"].as_array();
+  const auto* hi = t["domain"]["upper"].as_array();
+  if (lo && hi && lo->size() == hi->size() && lo->size() >= 2 && lo->size() <= 3) {
+    std::array<double, 6> b{};
+    for (std::size_t k = 0; k < lo->size(); ++k) {
+      b[2 * k] = (*lo)[k].value<double>().value_or(0.0);
+      b[2 * k + 1] = (*hi)[k].value<double>().value_or(0.0);
+    }
+    st.domain = b;
+  }
   if (const auto* g = t["domain"]["gravity"].as_array()) {
     double best = 0;
     for (std::size_t k = 0; k < g->size() && k < 3; ++k) {

@@ -3,7 +3,7 @@
 // OSMesa; the PNG has the requested size, is not all black, and shows both
 // the gas colour map and the particles. The binary lists libOSMesa ahead of
 // libGL/libOpenGL among its NEEDED libraries (else: black images, no error).
-// A 3-D run renders its particles. Bad input exits 2.
+// Bad input exits 2. (3-D frames: render_3d.cpp.)
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -56,19 +56,6 @@ TEST_CASE("render --all writes one PNG per frame", "[unit][render]") {
   REQUIRE(run("render " + dir.string() + " --all --width 200 --height 120", "render_test/render_all_log.txt") == 0);
   for (const char* f : {"frame_000000.png", "frame_000001.png", "frame_000002.png"})
     CHECK(fs::exists(dir / "renders" / f));
-}
-
-TEST_CASE("render a 3-D run: particles seen from the side", "[unit][render]") {
-  const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene_3d.toml";
-  REQUIRE(run("run " + scene + " --out render_test/run3d --threads 1 --quiet", "render_test/run3d_log.txt") == 0);
-  REQUIRE(run("render render_test/run3d --width 400 --height 300", "render_test/render3d_log.txt") == 0);
-  const Pixels px = read_png("render_test/run3d/renders/frame_000002.png");
-  CHECK(px.width == 400);
-  CHECK(px.height == 300);
-  const Census c = census(px);
-  INFO(slurp("render_test/render3d_log.txt"));
-  CHECK(c.warm > 5000);      // 500 lit spheres coloured by band
-  CHECK(c.distinct > 100);   // shading
 }
 
 TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {

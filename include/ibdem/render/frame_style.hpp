@@ -2,6 +2,7 @@
 // What a frame shows (docs/rendering.md "What a frame shows"): the run's
 // [render] table from DIR/scene.resolved.toml, overridden by the command
 // line, and the material names (index = the loader's material number).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct FrameStyle {
   std::vector<std::string> materials;   // names by material index (empty: unknown)
   int up_axis = -1;                     // axis of -gravity (0, 1, 2); -1 = unknown
   int dimensions = 0;                   // [scene] dimensions; 0 = unknown (guessed from the data)
+  std::optional<std::array<double, 6>> domain;  // [domain] lower/upper as x0, x1, y0, y1, z0, z1
   // 3-D frames.
   std::string view = "side";            // side | top | end | iso
   int section_axis = -1;                // 0, 1, 2; -1 = normal to the view
