@@ -61,3 +61,5 @@ ibdem_test(unit_render_frame_content SOURCES unit/render_frame_content.cpp LIBS 
 add_dependencies(unit_render_frame_content ibdem)
 ibdem_test(unit_render_3d SOURCES unit/render_3d.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_render_3d ibdem)
+ibdem_test(unit_render_movie SOURCES unit/render_movie.cpp LIBS VTK::IOImage VTK::CommonDataModel)
+add_dependencies(unit_render_movie ibdem)

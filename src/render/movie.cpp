@@ -6,7 +6,6 @@
 #include <vtkOggTheoraWriter.h>
 #include <vtkPNGReader.h>
 
-#include <cstdio>
 
 #include "ibdem/util/error.hpp"
 #include "process.hpp"
@@ -50,26 +49,16 @@ void write_ogv(const std::vector<fs::path>& pngs, int fps, const fs::path& ogv) 
 std::string find_ffmpeg() { return find_on_path("ffmpeg"); }
 
 void write_mp4(const std::string& ffmpeg, const std::vector<fs::path>& pngs, int fps, const fs::path& mp4) {
-  // ffmpeg's concat list: every PNG for 1/fps s (the last one is named twice
-  // so that its duration counts).
-  const fs::path list = mp4.string() + ".txt", log = mp4.string() + ".log";
-  if (FILE* f = std::fopen(list.c_str(), "w")) {
-    for (std::size_t i = 0; i <= pngs.size(); ++i) {
-      const fs::path& p = pngs[std::min(i, pngs.size() - 1)];
-      std::string q;  // the concat list's quoting: ' becomes '\''
-      for (char ch : fs::absolute(p).string()) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-      std::fprintf(f, "file '%s'\n", q.c_str());
-      if (i < pngs.size()) std::fprintf(f, "duration %.6f\n", 1.0 / fps);
-    }
-    std::fclose(f);
-  } else {
-    throw RunError("movie: cannot write " + list.string());
-  }
-  const int rc = run_process({ffmpeg, "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i", list.string(),
-                              "-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-r", std::to_string(fps), "-c:v",
+  if (pngs.empty()) throw RunError("movie: no frames to put in " + mp4.string());
+  // frame_NNNNNN.png, numbered on from the first: ffmpeg's image sequence.
+  const std::string first = pngs.front().stem().string();
+  const std::string number = first.substr(first.find('_') + 1);
+  const fs::path log = mp4.string() + ".log";
+  const int rc = run_process({ffmpeg, "-y", "-loglevel", "error", "-framerate", std::to_string(fps), "-start_number",
+                              number, "-i", (pngs.front().parent_path() / "frame_%06d.png").string(), "-frames:v",
+                              std::to_string(pngs.size()), "-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2", "-c:v",
                               "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart", mp4.string()},
                              log.string());
-  fs::remove(list);
   if (rc != 0 || !fs::is_regular_file(mp4))
     throw RunError("movie: ffmpeg failed (exit " + std::to_string(rc) + ") writing " + mp4.string() + "; see " +
                    log.string());

@@ -15,9 +15,10 @@ void write_ogv(const std::vector<std::filesystem::path>& pngs, int fps, const st
 // The ffmpeg executable on PATH, or "" if there is none.
 std::string find_ffmpeg();
 
-// Runs ffmpeg on the PNGs frame_NNNNNN.png of `dir` (via a list file) to
-// write `mp4` (H.264, yuv420p, even dimensions). RunError if ffmpeg fails
-// (its output is in mp4 + ".log").
+// Runs ffmpeg on the PNGs (frame_NNNNNN.png of one folder, numbered on
+// without gaps) to write `mp4` (H.264, yuv420p, even dimensions: an odd
+// width or height loses its last column or row). RunError if ffmpeg fails
+// (its output is then in mp4 + ".log").
 void write_mp4(const std::string& ffmpeg, const std::vector<std::filesystem::path>& pngs, int fps,
                const std::filesystem::path& mp4);
 

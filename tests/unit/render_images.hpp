@@ -21,10 +21,11 @@ namespace render_test {
 
 namespace fs = std::filesystem;
 
-// Runs `ibdem ARGS` without DISPLAY, output to `log`; its exit code.
-inline int run(const std::string& args, const std::string& log) {
-  const std::string cmd = "env -u DISPLAY OMP_WAIT_POLICY=passive " + std::string(IBDEM_BINARY) + " " + args + " > " +
-                          log + " 2>&1";
+// Runs `ibdem ARGS` without DISPLAY (and with the VAR=VALUE settings
+// `env`), output to `log`; its exit code.
+inline int run(const std::string& args, const std::string& log, const std::string& env = "") {
+  const std::string cmd = "env -u DISPLAY OMP_WAIT_POLICY=passive " + env + " " + std::string(IBDEM_BINARY) + " " +
+                          args + " > " + log + " 2>&1";
   const int s = std::system(cmd.c_str());
   return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
