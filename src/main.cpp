@@ -10,6 +10,7 @@
 
 #include "ibdem/app/run.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
+#include "ibdem/render/frame_worker.hpp"
 #include "ibdem/render/render_run.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
@@ -81,7 +82,13 @@ int cmd_run(const std::vector<std::string>& a) {
   const ibdem::Scene s = ibdem::load_scene(scene);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::optional<ibdem::render::FrameWorker> frames;  // [render] frames = true: PNGs during the run
+  if (s.render.frames) {
+    frames.emplace();
+    o.on_frame = [&](const std::string& dir, std::size_t i, double t) { frames->push(dir, i, t); };
+  }
   const ibdem::RunResult r = ibdem::run_scene(s, o);
+  if (frames) frames->finish(&std::cout);
   std::cout << "ibdem: " << r.status << "; output in " << r.out_dir << " (report.json)\n";
   if (!r.message.empty()) std::cerr << "ibdem: " << r.message << "\n";
   return r.exit_code;

@@ -63,3 +63,5 @@ ibdem_test(unit_render_3d SOURCES unit/render_3d.cpp LIBS VTK::IOImage VTK::Comm
 add_dependencies(unit_render_3d ibdem)
 ibdem_test(unit_render_movie SOURCES unit/render_movie.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_render_movie ibdem)
+ibdem_test(unit_render_during_run SOURCES unit/render_during_run.cpp LIBS VTK::IOImage VTK::CommonDataModel)
+add_dependencies(unit_render_during_run ibdem)

@@ -76,7 +76,6 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   // plainly in the report, never silently dropped.
   if (s.output.checkpoint_interval > 0)
     warnings.push_back("[output] checkpoint_interval: this version writes no checkpoint.h5 yet");
-  if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
   if (!sim.setup().settled)
     warnings.push_back("settling stopped after [dem] settle_max_time = " + std::to_string(s.dem.settle_max_time) +
                        " s before the particles came to rest (rms speed above settle_speed)");
