@@ -85,14 +85,29 @@ target_link_libraries(ibdem_render_frames PUBLIC ibdem_core
 # anything names them (GLEW looks the shim up at run time).
 add_library(ibdem_render OBJECT src/render/offscreen_context.cpp src/render/glx_shim.cpp)
 target_link_libraries(ibdem_render PUBLIC PkgConfig::OSMESA ibdem_render_frames)
-foreach(sym glXGetProcAddressARB glXGetProcAddress glXGetCurrentDisplay glXQueryVersion glXGetClientString)
+set(IBDEM_GLX_SHIM glXGetProcAddressARB glXGetProcAddress glXGetCurrentDisplay glXQueryVersion glXGetClientString)
+foreach(sym ${IBDEM_GLX_SHIM})
   target_link_options(ibdem_render INTERFACE "LINKER:--export-dynamic-symbol=${sym}")
 endforeach()
+# `ibdem render --backend egl` runs ibdem-render-egl (built beside ibdem):
+# glvnd's libOpenGL and libEGL instead of OSMesa, Mesa's surfaceless platform.
+find_package(OpenGL COMPONENTS OpenGL EGL)
+if(OpenGL_EGL_FOUND AND TARGET OpenGL::OpenGL)
+  add_executable(ibdem-render-egl src/render/egl_main.cpp src/render/egl_context.cpp src/render/glx_shim.cpp)
+  target_link_libraries(ibdem-render-egl PRIVATE OpenGL::OpenGL OpenGL::EGL ibdem_render_frames)
+  foreach(sym ${IBDEM_GLX_SHIM})
+    target_link_options(ibdem-render-egl PRIVATE "LINKER:--export-dynamic-symbol=${sym}")
+  endforeach()
+  vtk_module_autoinit(TARGETS ibdem-render-egl MODULES ${IBDEM_RENDER_MODULES})
+endif()
 
 add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE PkgConfig::OSMESA ibdem_render ibdem_app)
 vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 vtk_module_autoinit(TARGETS ibdem ibdem_render ibdem_render_frames MODULES ${IBDEM_RENDER_MODULES})
+if(TARGET ibdem-render-egl)
+  add_dependencies(ibdem ibdem-render-egl)
+endif()
 
 add_subdirectory(bench)
 

@@ -6,7 +6,7 @@ set -euo pipefail
 pkgs=(
   build-essential cmake pkg-config
   libvtk9-dev libeigen3-dev libhdf5-dev libcgal-dev libgmp-dev libmpfr-dev
-  libosmesa6-dev libegl-dev libgl-dev
+  libosmesa6-dev libegl-dev libgl-dev libopengl-dev libegl-mesa0
   catch2 libtomlplusplus-dev
 )
 # Optional: LIGGGHTS for the side-by-side benchmark, ffmpeg for MP4 movies.

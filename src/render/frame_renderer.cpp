@@ -56,6 +56,16 @@ void OffscreenContext::attach(vtkGenericOpenGLRenderWindow* w, int width, int he
   make_current();
 }
 
+std::string OffscreenContext::gl_strings() {
+  using GetString = const unsigned char* (*)(unsigned int);
+  auto gs = reinterpret_cast<GetString>(gl_proc_address("glGetString"));
+  auto str = [&](unsigned int e) {
+    const unsigned char* s = gs ? gs(e) : nullptr;
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  return str(0x1F01 /*GL_RENDERER*/) + ", OpenGL " + str(0x1F02 /*GL_VERSION*/);
+}
+
 namespace {
 
 template <class Reader>

@@ -33,13 +33,7 @@ class OsmesaContext final : public OffscreenContext {
   }
 
   std::string description() const override {
-    using GetString = const unsigned char* (*)(unsigned int);
-    auto gs = reinterpret_cast<GetString>(OSMesaGetProcAddress("glGetString"));
-    auto str = [&](unsigned int e) {
-      const unsigned char* s = gs ? gs(e) : nullptr;
-      return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
-    };
-    return "OSMesa: " + str(0x1F01 /*GL_RENDERER*/) + ", OpenGL " + str(0x1F02 /*GL_VERSION*/);
+    return "OSMesa: " + gl_strings();
   }
 
  private:

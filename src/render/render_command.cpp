@@ -30,7 +30,11 @@ int run_egl_helper(const std::vector<std::string>& args) {
 
 int render_command(const std::vector<std::string>& args) {
   const RenderOptions o = parse_render_args(args);
-  if (o.backend != offscreen_backend()) return run_egl_helper(args);
+  if (o.backend != offscreen_backend()) {
+    if (o.backend == "egl") return run_egl_helper(args);
+    throw InputError("render: --backend " + o.backend + ": this executable draws with " + offscreen_backend() +
+                     "; run `ibdem render` for " + o.backend);
+  }
   const auto frames = render_run(o, &std::cout);
   std::cout << "ibdem: rendered " << frames.size() << " frame(s) into " << o.dir << "/renders\n";
   return kExitDone;

@@ -67,7 +67,6 @@ TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
       {"render " + dir.string() + " --frame 7", "--frame 7"},
       {"render " + dir.string() + " --width 0", "--width"},
       {"render " + dir.string() + " --colour red", "unknown option"},
-      {"render " + dir.string() + " --backend egl", "ibdem-render-egl"},
       {"render", "no run folder"},
   };
   for (const auto& [args, message] : cases) {

@@ -30,19 +30,6 @@ Pixels frame2(const fs::path& dir, const std::string& options) {
   return read_png(dir / "renders" / "frame_000002.png");
 }
 
-// The fraction of pixels whose channels differ by more than 16 somewhere.
-double differ(const Pixels& a, const Pixels& b) {
-  if (a.rgb.size() != b.rgb.size()) return 1.0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3)
-    for (int c = 0; c < 3; ++c)
-      if (std::abs(a.rgb[i + c] - b.rgb[i + c]) > 16) {
-        ++n;
-        break;
-      }
-  return static_cast<double>(n) / (a.rgb.size() / 3);
-}
-
 const auto warm = [](int r, int g, int b) { return r > b + 60 && r > 100 && !(g > 220 && b > 160); };
 const auto section = [](int r, int g, int b) {
   return (b > r + 30 && b > 80) || (r > 240 && g > 230 && b > 160 && b < 220);  // void fraction map

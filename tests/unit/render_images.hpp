@@ -8,6 +8,7 @@
 #include <vtkPNGReader.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,31 @@ inline std::size_t count(const Pixels& px, const std::function<bool(int, int, in
       if (pick(p[0], p[1], p[2])) ++n;
     }
   return n;
+}
+
+// The fraction of pixels whose channels differ by more than 16 somewhere
+// (1 if the sizes differ).
+inline double differ(const Pixels& a, const Pixels& b) {
+  if (a.rgb.size() != b.rgb.size() || a.rgb.empty()) return 1.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3)
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(a.rgb[i + c] - b.rgb[i + c]) > 16) {
+        ++n;
+        break;
+      }
+  return static_cast<double>(n) / (a.rgb.size() / 3);
+}
+
+// Everything a shell command prints on stdout.
+inline std::string output_of(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[512];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    pclose(p);
+  }
+  return out;
 }
 
 struct Census {

@@ -17,17 +17,6 @@ const fs::path& tiny() {
   return dir;
 }
 
-// The output of a shell command (empty if it fails).
-std::string output_of(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[512];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    if (pclose(p) != 0) out.clear();
-  }
-  return out;
-}
-
 void check_ogv(const fs::path& ogv) {
   REQUIRE(fs::exists(ogv));
   const std::string bytes = slurp(ogv);

@@ -20,6 +20,10 @@ class OffscreenContext {
   // Connects the window to this context: its size, the make-current and
   // is-current requests, and VTK's one-time OpenGL initialisation.
   void attach(vtkGenericOpenGLRenderWindow* window, int width, int height);
+
+ protected:
+  // "<GL_RENDERER>, OpenGL <GL_VERSION>" of the current context.
+  static std::string gl_strings();
 };
 
 // This executable's back end ("osmesa" or "egl") and its context of
