@@ -65,6 +65,8 @@ ibdem_test(unit_render_movie SOURCES unit/render_movie.cpp LIBS VTK::IOImage VTK
 add_dependencies(unit_render_movie ibdem)
 ibdem_test(unit_render_during_run SOURCES unit/render_during_run.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_render_during_run ibdem)
+ibdem_test(unit_render_baselines SOURCES unit/render_baselines.cpp LIBS VTK::IOImage VTK::CommonDataModel)
+add_dependencies(unit_render_baselines ibdem)
 if(TARGET ibdem-render-egl)
   ibdem_test(unit_render_egl SOURCES unit/render_egl.cpp LIBS VTK::IOImage VTK::CommonDataModel)
   add_dependencies(unit_render_egl ibdem ibdem-render-egl)

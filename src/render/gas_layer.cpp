@@ -58,26 +58,27 @@ FieldValues field_values(vtkImageData* g, const std::string& field) {
     }
     f.lo = 0;
     f.hi = std::max(1e-9, *std::max_element(f.v.begin(), f.v.end()));
-    f.title = "gas speed (m/s)";
+    f.title = "gas speed\n(m/s)";
     f.format = "%.3g";
     return f;
   }
   vtkDataArray* a = cd->GetArray(field.c_str());
   if (!a) return f;
   for (vtkIdType c = 0; c < n; ++c) f.v.push_back(a->GetComponent(c, 0));
-  const auto [mn, mx] = std::minmax_element(f.v.begin(), f.v.end());
+  const auto [mn_at, mx_at] = std::minmax_element(f.v.begin(), f.v.end());
+  const double mn = *mn_at, mx = *mx_at;  // copies: the values change below
   if (field == "pressure") {
     // Gauge against the lowest pressure, rounded down to a whole pascal.
-    const double p0 = std::floor(*mn);
+    const double p0 = std::floor(mn);
     for (double& p : f.v) p -= p0;
     f.lo = 0;
-    f.hi = std::max(1e-6, *mx - p0);
+    f.hi = std::max(1e-6, mx - p0);
     char t[64];
     std::snprintf(t, sizeof t, "p - %.0f Pa", p0);
     f.title = t;
     f.format = "%.3g";
   } else {
-    f.lo = std::min(0.35, *mn);
+    f.lo = std::min(0.35, mn);
     f.hi = 1.0;
     f.title = "void fraction";
   }

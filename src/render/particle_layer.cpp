@@ -42,7 +42,7 @@ vtkSmartPointer<vtkLookupTable> colouring(vtkPolyData* pd, const FrameStyle& st,
     p->AddArray(speed);
     array = "speed";
     auto lut = particle_speed_lut(std::max(hi, 1e-9));
-    side.bar(lut, "particle\nspeed (m/s)", "%.3g");
+    side.bar(lut, "particle speed\n(m/s)", "%.3g");
     return lut;
   }
   if (st.color_by == "material") {
