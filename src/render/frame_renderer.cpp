@@ -355,6 +355,10 @@ void FrameRenderer::render(const fs::path& dir, const SeriesFrame& f, const Fram
     if (vtkActor* a = add_bodies(ren, dir, f.bodies, box)) {  // translucent surfaces
       a->GetProperty()->SetColor(0.75, 0.80, 0.90);
       a->GetProperty()->SetOpacity(0.25);
+      // Blended in the opaque pass, after everything else (the last actor):
+      // VTK's order-independent translucency pass costs 0.2 s a frame on
+      // llvmpipe, and one surface of one colour needs no sorting.
+      a->ForceOpaqueOn();
     }
     const double ext_right = extent_along(box, v.right), ext_up = extent_along(box, v.up);
     seen_width = ext_right;
