@@ -126,20 +126,112 @@ void add_field(vtkRenderer* ren, vtkImageData* g, const std::string& field, Side
   side.bar(lut, f.title, f.format);
 }
 
+// The void fraction for the iso-line: inside bodies (alpha > 0.5, where it
+// is 1) each cell takes the mean of its neighbours outside or already
+// filled, in breadth-first order from the bodies' edges, so that the line
+// does not run around the bodies wherever the bed touches them.
+vtkSmartPointer<vtkDoubleArray> void_fraction_outside_bodies(vtkImageData* g, vtkDataArray* vf) {
+  auto out = vtkSmartPointer<vtkDoubleArray>::New();
+  out->SetName("void_fraction");
+  out->SetNumberOfTuples(vf->GetNumberOfTuples());
+  for (vtkIdType c = 0; c < vf->GetNumberOfTuples(); ++c) out->SetValue(c, vf->GetComponent(c, 0));
+  vtkDataArray* alpha = g->GetCellData()->GetArray("alpha");
+  const std::vector<int> ax = plane_axes(g);
+  if (!alpha || ax.size() != 2) return out;
+  int d[3];
+  g->GetDimensions(d);
+  const int na = d[ax[0]] - 1, nb = d[ax[1]] - 1;
+  auto id = [&](int a, int b) {
+    int ijk[3] = {0, 0, 0};
+    ijk[ax[0]] = a;
+    ijk[ax[1]] = b;
+    return g->ComputeCellId(ijk);
+  };
+  std::vector<char> known(static_cast<std::size_t>(na) * nb);
+  std::vector<std::pair<int, int>> todo;
+  for (int a = 0; a < na; ++a)
+    for (int b = 0; b < nb; ++b) known[a * nb + b] = alpha->GetComponent(id(a, b), 0) <= 0.5;
+  const int step[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  auto next_to_known = [&](int a, int b) {
+    for (const auto& s : step) {
+      const int p = a + s[0], q = b + s[1];
+      if (p >= 0 && p < na && q >= 0 && q < nb && known[p * nb + q]) return true;
+    }
+    return false;
+  };
+  for (int a = 0; a < na; ++a)
+    for (int b = 0; b < nb; ++b)
+      if (!known[a * nb + b] && next_to_known(a, b)) todo.emplace_back(a, b);
+  while (!todo.empty()) {  // one ring of body cells per pass
+    std::vector<std::pair<int, int>> ring;
+    std::vector<double> value;
+    for (auto [a, b] : todo) {
+      if (known[a * nb + b]) continue;
+      double sum = 0;
+      int n = 0;
+      for (const auto& s : step) {
+        const int p = a + s[0], q = b + s[1];
+        if (p >= 0 && p < na && q >= 0 && q < nb && known[p * nb + q]) sum += out->GetValue(id(p, q)), ++n;
+      }
+      ring.emplace_back(a, b);
+      value.push_back(sum / n);
+    }
+    std::vector<std::pair<int, int>> next;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      out->SetValue(id(ring[k].first, ring[k].second), value[k]);
+      known[ring[k].first * nb + ring[k].second] = 1;
+    }
+    for (auto [a, b] : ring)
+      for (const auto& s : step) {
+        const int p = a + s[0], q = b + s[1];
+        if (p >= 0 && p < na && q >= 0 && q < nb && !known[p * nb + q]) next.emplace_back(p, q);
+      }
+    todo.swap(next);
+  }
+  return out;
+}
+
+// The segments of `lines` whose midpoints lie in gas cells outside bodies.
+vtkSmartPointer<vtkPolyData> outside_bodies(vtkPolyData* lines, vtkImageData* g) {
+  vtkDataArray* alpha = g->GetCellData()->GetArray("alpha");
+  if (!alpha) return lines;
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->SetPoints(lines->GetPoints());
+  vtkNew<vtkCellArray> kept;
+  const vtkIdType* ids = nullptr;
+  vtkIdType n = 0;
+  vtkCellArray* in = lines->GetLines();
+  for (in->InitTraversal(); in->GetNextCell(n, ids);) {
+    double mid[3] = {0, 0, 0}, x[3], pc[3];
+    for (vtkIdType k = 0; k < n; ++k) {
+      lines->GetPoint(ids[k], x);
+      for (int j = 0; j < 3; ++j) mid[j] += x[j] / n;
+    }
+    int ijk[3];
+    if (n > 0 && g->ComputeStructuredCoordinates(mid, ijk, pc) && alpha->GetComponent(g->ComputeCellId(ijk), 0) > 0.5)
+      continue;
+    kept->InsertNextCell(n, ids);
+  }
+  out->SetLines(kept);
+  return out;
+}
+
 void add_iso_line(vtkRenderer* ren, vtkImageData* g, const double lift[3]) {
   vtkDataArray* vf = g->GetCellData()->GetArray("void_fraction");
   if (!vf) return;
   vtkNew<vtkImageData> cells;
   cells->CopyStructure(g);
-  cells->GetCellData()->SetScalars(vf);  // the contour filter reads the active scalars
+  // The contour filter reads the active scalars.
+  cells->GetCellData()->SetScalars(void_fraction_outside_bodies(g, vf));
   vtkNew<vtkCellDataToPointData> to_points;
   to_points->SetInputData(cells);
   vtkNew<vtkContourFilter> iso;
   iso->SetInputConnection(to_points->GetOutputPort());
   iso->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "void_fraction");
   iso->SetValue(0, kBubbleVoidFraction);
+  iso->Update();
   vtkNew<vtkPolyDataMapper> m;
-  m->SetInputConnection(iso->GetOutputPort());
+  m->SetInputData(outside_bodies(iso->GetOutput(), g));
   m->ScalarVisibilityOff();
   vtkNew<vtkActor> a;
   a->SetMapper(m);
