@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-      std::cout << kUsage << ibdem::render::kRenderHelp;
+      std::cout << kUsage << "\n" << ibdem::render::kRenderHelp;
       return args.empty() ? ibdem::kExitBadInput : ibdem::kExitDone;
     }
     if (args[0] == "--version") {

@@ -74,10 +74,16 @@ vtkSmartPointer<typename std::remove_pointer_t<decltype(std::declval<Reader>().G
   const fs::path path = dir / file;
   if (!fs::is_regular_file(path)) throw InputError("render: " + path.string() + ": listed in series.pvd but missing");
   vtkNew<Reader> r;
+  vtkNew<vtkCallbackCommand> on_error;  // the reader's errors (it has no error getter)
+  bool failed = false;
+  on_error->SetClientData(&failed);
+  on_error->SetCallback([](vtkObject*, unsigned long, void* flag, void*) { *static_cast<bool*>(flag) = true; });
+  r->AddObserver(vtkCommand::ErrorEvent, on_error);
   r->SetFileName(path.c_str());
   r->Update();
   auto* out = r->GetOutput();
-  if (!out || r->GetErrorCode() != 0) throw InputError("render: " + path.string() + ": cannot read the VTK file");
+  if (!out || failed || r->GetErrorCode() != 0)
+    throw InputError("render: " + path.string() + ": cannot read the VTK file (not VTK XML, or damaged)");
   using T = std::remove_pointer_t<decltype(r->GetOutput())>;
   vtkSmartPointer<T> keep = out;
   return keep;

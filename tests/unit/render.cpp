@@ -61,6 +61,10 @@ TEST_CASE("render --all writes one PNG per frame", "[unit][render]") {
 TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
   const fs::path& dir = tiny_run();
   fs::create_directories("render_test/empty");
+  // A run whose last particles file is damaged.
+  fs::remove_all("render_test/damaged");
+  fs::copy(dir, "render_test/damaged", fs::copy_options::recursive);
+  std::ofstream("render_test/damaged/frames/particles_000002.vtu") << "not VTK\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"render render_test/no_such_dir", "no such run folder"},
       {"render render_test/empty", "series.pvd"},
@@ -68,6 +72,8 @@ TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
       {"render " + dir.string() + " --width 0", "--width"},
       {"render " + dir.string() + " --colour red", "unknown option"},
       {"render", "no run folder"},
+      {"render render_test/damaged", "particles_000002.vtu: cannot read the VTK file"},
+      {"render render_test/damaged --backend egl", "particles_000002.vtu: cannot read the VTK file"},
   };
   for (const auto& [args, message] : cases) {
     INFO(args);
