@@ -85,6 +85,8 @@ void FrameWorker::finish(std::ostream* log) {
   if (rendered_ > 0)
     *log << "ibdem: rendered " << rendered_ << " frame(s) into " << out_dir_ << " during the run ("
          << seconds_ / rendered_ << " s per frame on a background thread)\n";
+  else if (errors_.empty())
+    *log << "ibdem: [render] frames = true, but the run wrote no VTK frame to render ([output] interval = 0?)\n";
   for (const auto& e : errors_) *log << "ibdem: render: " << e << "\n";
 }
 

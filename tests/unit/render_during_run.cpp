@@ -48,6 +48,17 @@ TEST_CASE("run with [render] frames = true: a PNG of every frame when the run en
         5000);
 }
 
+TEST_CASE("[render] frames = true without VTK frames says so", "[unit][render]") {
+  const fs::path scene = scene_with_frames("render_no_frames");
+  std::string text = slurp(scene);
+  text.replace(text.find("interval = 1e-3"), 15, "interval = 0.0");
+  std::ofstream(scene) << text;
+  REQUIRE(run("run " + scene.string() + " --out render_no_frames/run --threads 1 --quiet", "render_no_frames/log.txt") ==
+          0);
+  CHECK(slurp("render_no_frames/log.txt").find("wrote no VTK frame to render") != std::string::npos);
+  CHECK_FALSE(fs::exists("render_no_frames/run/renders/frame_000000.png"));
+}
+
 TEST_CASE("an interrupted run still renders every frame it wrote", "[unit][render]") {
   const fs::path scene = scene_with_frames("render_interrupted");
   // SIGINT after 3 s of a run that would take about 20 s (60 frames).
