@@ -101,7 +101,6 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     for (const auto& b : gas->boundaries()) closed = closed && !b.open();
   // Outputs the scene asks for that this version does not write yet: said
   // plainly in the report, never silently dropped.
-  if (s.render.frames) warnings.push_back("[render] frames = true: this version renders no frames yet");
   if (sim.setup().relax_steps > 0)
     warnings.push_back("particles started overlapping by up to " + std::to_string(sim.setup().overlap_initial) +
                        " of the smaller radius; pushed apart over " + std::to_string(sim.setup().relax_steps) +

@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <set>
 
@@ -529,7 +530,7 @@ double size_factor(int width, int height) { return std::sqrt(static_cast<double>
 
 class ChartRenderer {
  public:
-  ChartRenderer(int w, int h) : ctx_(w, h), k_(size_factor(w, h)) { ctx_.attach(window_); }
+  ChartRenderer(int w, int h) : ctx_(make_offscreen_context(w, h)), k_(size_factor(w, h)) { ctx_->attach(window_, w, h); }
 
   void render(const PlotSpec& s, const fs::path& png) {
     const double k = k_;
@@ -614,7 +615,7 @@ class ChartRenderer {
   }
 
  private:
-  OffscreenContext ctx_;
+  std::unique_ptr<OffscreenContext> ctx_;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   double k_;
 };

@@ -3,72 +3,24 @@
 // OSMesa; the PNG has the requested size, is not all black, and shows both
 // the gas colour map and the particles. The binary lists libOSMesa ahead of
 // libGL/libOpenGL among its NEEDED libraries (else: black images, no error).
-// A 3-D run renders its particles. Bad input exits 2.
-#include <sys/wait.h>
-
+// Bad input exits 2. (3-D frames: render_3d.cpp.)
 #include <catch2/catch.hpp>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <set>
 #include <string>
 #include <vector>
 
-#include "png_image.hpp"
+#include "render_images.hpp"
 
 namespace fs = std::filesystem;
+using namespace render_test;
 
 namespace {
 
-// Runs a command without DISPLAY; its exit code.
-int run(const std::string& args, const std::string& log) {
-  const std::string cmd = "env -u DISPLAY OMP_WAIT_POLICY=passive " + std::string(IBDEM_BINARY) + " " + args + " > " +
-                          log + " 2>&1";
-  const int s = std::system(cmd.c_str());
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// The tiny run, made once per test process.
 const fs::path& tiny_run() {
-  static const fs::path dir = [] {
-    fs::remove_all("render_test");
-    fs::create_directories("render_test");
-    const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene.toml";
-    REQUIRE(run("run " + scene + " --out render_test/run --threads 1 --quiet", "render_test/run_log.txt") == 0);
-    return fs::path("render_test/run");
-  }();
+  static const fs::path dir = tiny_run_in("render_test");
   return dir;
-}
-
-using Pixels = ibdem::test::PngImage;
-
-Pixels read_png(const fs::path& p) { return ibdem::test::read_png_image(p.string()); }
-
-struct Census {
-  std::size_t distinct = 0, lit = 0, warm = 0, gas_blue = 0, gas_pale = 0;
-};
-
-// Particles are warm (red, orange, pink, dark red: red well above blue);
-// the gas map runs from dark blue (blue above red) to pale yellow.
-Census census(const Pixels& px) {
-  Census c;
-  std::set<unsigned> colours;
-  for (std::size_t i = 0; i + 2 < px.rgb.size(); i += 3) {
-    const int r = px.rgb[i], g = px.rgb[i + 1], b = px.rgb[i + 2];
-    colours.insert(static_cast<unsigned>(r << 16 | g << 8 | b));
-    if (r + g + b > 90) ++c.lit;
-    if (r > b + 60 && r > 100 && !(g > 220 && b > 160)) ++c.warm;
-    if (b > r + 30 && b > 80) ++c.gas_blue;
-    if (r > 240 && g > 230 && b > 160 && b < 220) ++c.gas_pale;
-  }
-  c.distinct = colours.size();
-  return c;
 }
 
 }  // namespace
@@ -106,30 +58,22 @@ TEST_CASE("render --all writes one PNG per frame", "[unit][render]") {
     CHECK(fs::exists(dir / "renders" / f));
 }
 
-TEST_CASE("render a 3-D run: particles seen from the side", "[unit][render]") {
-  const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene_3d.toml";
-  REQUIRE(run("run " + scene + " --out render_test/run3d --threads 1 --quiet", "render_test/run3d_log.txt") == 0);
-  REQUIRE(run("render render_test/run3d --width 400 --height 300", "render_test/render3d_log.txt") == 0);
-  const Pixels px = read_png("render_test/run3d/renders/frame_000002.png");
-  CHECK(px.width == 400);
-  CHECK(px.height == 300);
-  const Census c = census(px);
-  INFO(slurp("render_test/render3d_log.txt"));
-  CHECK(c.warm > 5000);      // 500 lit spheres coloured by band
-  CHECK(c.distinct > 100);   // shading
-}
-
 TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
   const fs::path& dir = tiny_run();
   fs::create_directories("render_test/empty");
+  // A run whose last particles file is damaged.
+  fs::remove_all("render_test/damaged");
+  fs::copy(dir, "render_test/damaged", fs::copy_options::recursive);
+  std::ofstream("render_test/damaged/frames/particles_000002.vtu") << "not VTK\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"render render_test/no_such_dir", "no such run folder"},
       {"render render_test/empty", "series.pvd"},
       {"render " + dir.string() + " --frame 7", "--frame 7"},
       {"render " + dir.string() + " --width 0", "--width"},
       {"render " + dir.string() + " --colour red", "unknown option"},
-      {"render " + dir.string() + " --backend egl", "not built in this version"},
       {"render", "no run folder"},
+      {"render render_test/damaged", "particles_000002.vtu: cannot read the VTK file"},
+      {"render render_test/damaged --backend egl", "particles_000002.vtu: cannot read the VTK file"},
   };
   for (const auto& [args, message] : cases) {
     INFO(args);
