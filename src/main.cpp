@@ -1,4 +1,5 @@
 // ibdem: the command line (interface.md "Command line").
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <iomanip>
@@ -10,10 +11,12 @@
 #include <vector>
 
 #include "ibdem/app/run.hpp"
+#include "ibdem/app/study.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/render/probe_plots.hpp"
 #include "ibdem/render/render_run.hpp"
+#include "ibdem/render/study_plot.hpp"
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
 #include "ibdem/util/error.hpp"
@@ -28,13 +31,14 @@ namespace {
 const char* kUsage = R"(ibdem: DEM-CFD with an immersed boundary method for gas-particle flows
 
 usage:
-  ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume]
-  ibdem check SCENE.toml          validate, print the set-up and the stability report, run nothing
+  ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume] [--set KEY=VALUE ...]
+  ibdem check SCENE.toml [--set KEY=VALUE ...]   validate, print the set-up and the stability report, run nothing
   ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]
   ibdem plot DIR [DIR2 ...] [--probe NAME] [--columns a,b] [--out FILE.png] [--width W --height H]
              [--labels L1,L2] [--title T]
   ibdem geometry FILE.stl [--units mm]
   ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
+             [--finest first|last] [--end-time T] [--threads N] [--set KEY=VALUE ...]
   ibdem --version | --help | --help-scene
 
 render options:
@@ -61,6 +65,24 @@ run options:
   --quiet         a progress line every few seconds instead of a bar
   --resume        continue from DIR/checkpoint.h5 (DIR: --out or runs/<scene name>);
                   `ibdem run --resume DIR` finds the scene from the checkpoint
+                  (give the run's --set options again)
+  --set KEY=VALUE change one scene key for this run (also for check, study; repeatable):
+                  a dotted KEY and a TOML VALUE, checked like the file's keys, e.g.
+                  --set dem.rayleigh_fraction=0.1 --set gas.cells=[40,60]
+                  --set bodies.0.shape.radius=1e-3 (numbers index [[...]] arrays from 0)
+
+study options (error against run time, docs/accuracy.md):
+  --vary KEY=V1,V2,...   the key and its values, one run each (arrays: gas.cells=[20,30],[40,60])
+  --metric PROBE.VALUE   a key of that probe's summary in report.json, e.g. bounce.vy_final
+  --reference X          the exact value of the metric (default: the most refined run:
+                         cells, segments, tessellation larger; time_step, rayleigh_fraction,
+                         tolerance, skin smaller; other keys need --reference or --finest)
+  --finest first|last    which value is the most refined, for other keys
+  --out DIR              default runs/<scene name>_study_<KEY>; runs go to DIR/<n>_<value>
+  --end-time T, --threads N   passed to every run
+  writes DIR/study.csv, DIR/study.json and DIR/study.png (error against wall time, log-log),
+  and prints the observed order: slope of log(error) against log(h), h = 1/cells (mean
+  over the axes that change) for counts, the value itself otherwise
 
 exit codes: 0 done, 1 the run failed, 2 bad input, 130 interrupted
 --help-scene prints every scene key with its type, unit, default and range.
@@ -79,9 +101,16 @@ double parse_number(const std::string& opt, const std::string& v) {
   return x;
 }
 
+int parse_threads(const std::string& v) {
+  const double t = parse_number("--threads", v);
+  if (t != static_cast<int>(t) || t > 1024) bad_option("--threads " + v + ": expected a whole number from 1 to 1024");
+  return static_cast<int>(t);
+}
+
 int cmd_run(const std::vector<std::string>& a) {
   ibdem::RunOptions o;
   std::string scene;
+  std::vector<std::string> overrides;
   for (std::size_t i = 0; i < a.size(); ++i) {
     auto value = [&]() -> std::string {
       if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
@@ -89,13 +118,10 @@ int cmd_run(const std::vector<std::string>& a) {
     };
     if (a[i] == "--out") o.out_dir = value();
     else if (a[i] == "--end-time") { const std::string v = value(); o.end_time = parse_number("--end-time", v); }
-    else if (a[i] == "--threads") {
-      const std::string v = value();
-      const double t = parse_number("--threads", v);
-      if (t != static_cast<int>(t) || t > 1024) bad_option("--threads " + v + ": expected a whole number from 1 to 1024");
-      o.threads = static_cast<int>(t);
-    } else if (a[i] == "--quiet") o.quiet = true;
+    else if (a[i] == "--threads") o.threads = parse_threads(value());
+    else if (a[i] == "--quiet") o.quiet = true;
     else if (a[i] == "--resume") o.resume = true;
+    else if (a[i] == "--set") overrides.push_back(value());
     else if (!a[i].empty() && a[i][0] == '-') bad_option("run: unknown option " + a[i]);
     else if (scene.empty()) scene = a[i];
     else bad_option("run: more than one scene file given (" + scene + ", " + a[i] + ")");
@@ -108,7 +134,7 @@ int cmd_run(const std::vector<std::string>& a) {
     if (o.out_dir.empty()) o.out_dir = scene;
     scene = r.read_text("run/scene_file");
   }
-  const ibdem::Scene s = ibdem::load_scene(scene);
+  const ibdem::Scene s = ibdem::load_scene(scene, overrides);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const ibdem::RunResult r = ibdem::run_scene(s, o);
@@ -118,11 +144,90 @@ int cmd_run(const std::vector<std::string>& a) {
 }
 
 int cmd_check(const std::vector<std::string>& a) {
-  if (a.size() != 1) bad_option("check: expected exactly one scene file");
-  const ibdem::Scene s = ibdem::load_scene(a[0]);
+  std::string scene;
+  std::vector<std::string> overrides;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == "--set") {
+      if (i + 1 >= a.size()) bad_option("--set needs a value KEY=VALUE");
+      overrides.push_back(a[++i]);
+    } else if (!a[i].empty() && a[i][0] == '-') bad_option("check: unknown option " + a[i]);
+    else if (scene.empty()) scene = a[i];
+    else bad_option("check: expected exactly one scene file (" + scene + ", " + a[i] + ")");
+  }
+  if (scene.empty()) bad_option("check: expected exactly one scene file");
+  const ibdem::Scene s = ibdem::load_scene(scene, overrides);
   ibdem::check_scene(s, std::cout);
-  std::cout << "ibdem: " << a[0] << " is valid\n";
+  std::cout << "ibdem: " << scene << " is valid\n";
   return ibdem::kExitDone;
+}
+
+double parse_real(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x)) bad_option(opt + " " + v + ": expected a number");
+  return x;
+}
+
+// The study chart: error against wall time, each point labelled with its value.
+void plot_study(const ibdem::StudyResult& r, const std::string& png) {
+  ibdem::render::LogLogChart c;
+  std::ostringstream title;
+  title << std::setprecision(3) << "study of " << r.key << ": " << r.metric;
+  if (r.order_h) title << ", observed order " << *r.order_h;
+  c.title = title.str();
+  c.x_title = "wall time (s)";
+  c.y_title = "error of " + r.metric + " (absolute)";
+  for (const auto& run : r.runs)
+    if (run.ok && !run.reference && run.error > 0) {
+      std::ostringstream l;
+      l << std::setprecision(3) << run.value << ": " << run.error;
+      c.points.push_back({run.wall_seconds, run.error, l.str()});
+    }
+  if (r.order_wall) {
+    c.slope = r.order_wall;
+    std::ostringstream l;
+    l << std::setprecision(3) << "fit: error ~ wall^" << *r.order_wall;
+    c.slope_label = l.str();
+  }
+  ibdem::render::plot_log_log(c, png);
+}
+
+int cmd_study(const std::vector<std::string>& a) {
+  ibdem::StudyOptions o;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
+      return a[++i];
+    };
+    if (a[i] == "--vary") {
+      if (!o.key.empty()) bad_option("study: --vary is given twice; a study varies one key");
+      const std::string v = value();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
+        bad_option("study: --vary " + v + ": expected KEY=V1,V2,..., e.g. --vary dem.rayleigh_fraction=0.4,0.2,0.1");
+      o.key = v.substr(0, eq);
+      o.values = ibdem::split_study_values(v.substr(eq + 1));
+    } else if (a[i] == "--metric") o.metric = value();
+    else if (a[i] == "--reference") { const std::string v = value(); o.reference = parse_real("--reference", v); }
+    else if (a[i] == "--finest") {
+      o.finest = value();
+      if (o.finest != "first" && o.finest != "last") bad_option("study: --finest " + o.finest + ": expected first or last");
+    } else if (a[i] == "--out") o.out_dir = value();
+    else if (a[i] == "--end-time") { const std::string v = value(); o.end_time = parse_number("--end-time", v); }
+    else if (a[i] == "--threads") o.threads = parse_threads(value());
+    else if (a[i] == "--set") o.overrides.push_back(value());
+    else if (!a[i].empty() && a[i][0] == '-') bad_option("study: unknown option " + a[i]);
+    else if (o.scene.empty()) o.scene = a[i];
+    else bad_option("study: more than one scene file given (" + o.scene + ", " + a[i] + ")");
+  }
+  if (o.scene.empty()) bad_option("study: no scene file given");
+  if (o.key.empty()) bad_option("study: --vary KEY=V1,V2,... is required");
+  if (o.metric.empty()) bad_option("study: --metric PROBE.VALUE is required (a key of a probe's summary in report.json)");
+  o.plot = plot_study;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const ibdem::StudyResult r = ibdem::run_study(o, std::cout);
+  return r.exit_code;
 }
 
 long parse_count(const std::string& opt, const std::string& v, long lo, long hi) {
@@ -266,8 +371,7 @@ int main(int argc, char** argv) {
     if (cmd == "geometry") return cmd_geometry(rest);
     if (cmd == "render") return cmd_render(rest);
     if (cmd == "plot") return cmd_plot(rest);
-    if (cmd == "study")
-      throw ibdem::InputError("ibdem " + cmd + " is not part of this version yet");
+    if (cmd == "study") return cmd_study(rest);
     bad_option("unknown command '" + cmd + "'");
   } catch (const ibdem::InputError& e) {
     std::cerr << "ibdem: error: " << e.what() << "\n";

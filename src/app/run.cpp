@@ -359,6 +359,11 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   if (!res.message.empty()) r.str("error", res.message);
   std::ofstream rep(fs::path(res.out_dir) / "report.json");
   rep << r.dump() << "\n";
+  res.sim_time = sim_time;
+  res.wall_seconds = wall;
+  res.dem_steps = step;
+  res.gas_steps = gst.steps;
+  for (const auto& p : probes) res.probes.emplace_back(p->spec().name, p->summary());
   if (!rep) throw RunError((fs::path(res.out_dir) / "report.json").string() + ": cannot write the report");
   return res;
 }

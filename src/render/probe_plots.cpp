@@ -31,6 +31,7 @@
 #include <ostream>
 #include <set>
 
+#include "chart_style.hpp"
 #include "ibdem/render/offscreen_context.hpp"
 #include "ibdem/render/probe_csv.hpp"
 #include "ibdem/util/error.hpp"
@@ -87,11 +88,6 @@ ColumnInfo column_info(const std::string& type, const std::string& c) {
   if (c == "t") return {"time", "s"};
   return {};
 }
-
-// The series colours (Tableau 10): distinct, dark enough on white.
-const unsigned char kPalette[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},  {214, 39, 40},
-                                     {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127},
-                                     {188, 189, 34},  {23, 190, 207}};
 
 struct Line {
   std::string label;
@@ -523,10 +519,6 @@ void lay_out(PlotSpec& s, int width, int height, int legend_font) {
   s.legend_v = s.legend_inside ? corners[best][1] : 3;
 }
 
-// Fonts and lines grow with the image: 1 at 1280 x 720 (the geometric mean,
-// so that a wide, low plot keeps readable labels).
-double size_factor(int width, int height) { return std::sqrt(static_cast<double>(width) * height / (1280.0 * 720.0)); }
-
 class ChartRenderer {
  public:
   ChartRenderer(int w, int h) : ctx_(w, h), k_(size_factor(w, h)) { ctx_.attach(window_); }
@@ -534,39 +526,14 @@ class ChartRenderer {
   void render(const PlotSpec& s, const fs::path& png) {
     const double k = k_;
     auto px = [&](double v) { return std::max(8, static_cast<int>(std::lround(v * k))); };
-    vtkNew<vtkRenderer> ren;
-    ren->SetBackground(1, 1, 1);
-    vtkNew<vtkContextActor> actor;
-    vtkNew<vtkChartXY> chart;
-    actor->GetScene()->AddItem(chart);
-    ren->AddActor(actor);
-
-    chart->SetTitle(s.title);
-    chart->GetTitleProperties()->SetFontSize(px(26));
-    chart->GetTitleProperties()->SetColor(0, 0, 0);
-    chart->GetTitleProperties()->BoldOn();
+    ChartScene scene;
+    vtkRenderer* ren = scene.renderer;
+    vtkChartXY* chart = scene.chart;
+    style_chart_title(chart, s.title, k);
     chart->SetBarWidthFraction(0.9f);
     chart->SetHiddenAxisBorder(px(45));  // room for the last x label on the right
     auto style = [&](vtkAxis* a, const std::string& title, const AxisLayout& lay) {
-      a->SetTitle(title);
-      a->SetBehavior(vtkAxis::FIXED);
-      a->SetRange(lay.lo, lay.hi);
-      vtkNew<vtkDoubleArray> pos;
-      vtkNew<vtkStringArray> labels;
-      for (std::size_t i = 0; i < lay.ticks.size(); ++i) {
-        pos->InsertNextValue(lay.ticks[i]);
-        labels->InsertNextValue(lay.labels[i]);
-      }
-      a->SetCustomTickPositions(pos, labels);
-      a->GetTitleProperties()->SetFontSize(px(21));
-      a->GetTitleProperties()->SetColor(0, 0, 0);
-      a->GetTitleProperties()->BoldOff();
-      a->GetTitleProperties()->ItalicOff();
-      a->GetLabelProperties()->SetFontSize(px(17));
-      a->GetLabelProperties()->SetColor(0, 0, 0);
-      a->GetPen()->SetColor(0, 0, 0);
-      a->GetPen()->SetWidth(std::max(1.0f, static_cast<float>(1.5 * k)));
-      a->GetGridPen()->SetColor(220, 220, 220);
+      style_chart_axis(a, title, lay.lo, lay.hi, lay.ticks, lay.labels, k);
     };
     style(chart->GetAxis(vtkAxis::BOTTOM), s.result.x.title, s.x);
     style(chart->GetAxis(vtkAxis::LEFT), s.result.left.title, s.y[0]);

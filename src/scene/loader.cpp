@@ -2,6 +2,7 @@
 #include "ibdem/scene/loader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -49,18 +50,20 @@ Vec3d to3(const std::vector<double>& v) {
 
 class Loader {
  public:
-  Loader(const std::string& path) : file_(path) {
+  Loader(const std::string& path, const std::vector<std::string>& overrides = {})
+      : file_(path), overrides_(overrides) {
     dir_ = fs::path(path).parent_path();
   }
 
   Scene run(const toml::table& root) {
     Scene s;
     s.file = file_;
+    s.overrides = overrides_;
     static const std::set<std::string> top = {"scene", "domain", "materials", "contacts", "particles",
                                               "dem", "gas", "bodies", "probes", "output", "render"};
     for (auto&& [k, v] : root) {
       if (!top.count(std::string(k.str())))
-        throw InputError(at(file_, static_cast<int>(k.source().begin.line)) + "unknown table or key '" +
+        throw InputError(at(file_, k.source()) + "unknown table or key '" +
                          std::string(k.str()) + "'; a scene has the tables [scene], [domain], "
                          "[materials.NAME], [[contacts]], [[particles]], [dem], [gas], [[bodies]], "
                          "[[probes]], [output], [render]");
@@ -77,7 +80,9 @@ class Loader {
     read_output(root, s);
     check_pairs(s);
     std::ostringstream o;
-    o << "# Resolved scene: " << file_ << " with every default filled in.\n" << out_ << "\n";
+    o << "# Resolved scene: " << file_ << " with every default filled in.\n";
+    for (const auto& ov : overrides_) o << "# --set " << ov << "\n";
+    o << out_ << "\n";
     s.resolved_toml = o.str();
     return s;
   }
@@ -144,7 +149,7 @@ class Loader {
     for (auto&& [k, v] : mats) {
       std::string name(k.str());
       if (!v.is_table())
-        throw InputError(at(file_, static_cast<int>(k.source().begin.line)) + "materials." + name +
+        throw InputError(at(file_, k.source()) + "materials." + name +
                          " must be a table: write [materials." + name + "]");
       out.insert_or_assign(name, toml::table{});
       TableReader r(*v.as_table(), schema::table("materials.*"), file_, "[materials." + name + "]",
@@ -537,6 +542,7 @@ class Loader {
   }
 
   std::string file_;
+  std::vector<std::string> overrides_;
   fs::path dir_;
   toml::table out_;
   std::optional<std::string> wall_material_;
@@ -544,9 +550,100 @@ class Loader {
   std::vector<int> contact_lines_;
 };
 
+// --set KEY=VALUE (interface.md "Command line"): the TOML value VALUE put at
+// the dotted KEY of the parsed file, before validation. Numeric segments
+// index arrays (of tables, or of values) from 0; missing tables are made.
+// Every node it makes carries the source "--set KEY=VALUE", so that the
+// schema's messages name the option instead of a line of the file.
+void apply_override(toml::table& root, const std::string& ov, const std::string& file) {
+  const std::string opt = "--set " + ov;
+  auto fail = [&](const std::string& what) -> void { throw InputError(file + ": " + opt + ": " + what); };
+  const auto eq = ov.find('=');
+  if (eq == std::string::npos || eq == 0)
+    fail("expected KEY=VALUE with a dotted KEY, e.g. --set dem.rayleigh_fraction=0.1 or --set gas.cells=[40,60]");
+  const std::string key = ov.substr(0, eq), text = ov.substr(eq + 1);
+  std::vector<std::string> path;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    path.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    const std::string& seg = path.back();
+    if (seg.empty() || seg.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
+                           std::string::npos)
+      fail("the key '" + key + "' must be names (and array indices) joined by dots, e.g. bodies.0.shape.radius");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (text.empty()) fail("no value after '='; write a TOML value: 0.1, \"auto\", [40, 60], true");
+  // The value as TOML; a bare word (speed, auto) is taken as a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text, opt);
+  } catch (const toml::parse_error& e) {
+    const bool word = std::isalpha(static_cast<unsigned char>(text[0])) &&
+                      text.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") ==
+                          std::string::npos;
+    if (!word)
+      fail("'" + text + "' is not a TOML value (" + std::string(e.description()) +
+           "); write e.g. 0.1, 1e-6, \"auto\", [40, 60], { type = \"sphere\", radius = 1e-3 }");
+    parsed = toml::parse("v = \"" + text + "\"", opt);
+  }
+  if (parsed.size() != 1 || !parsed.contains("v")) fail("'" + text + "' must be a single TOML value");
+  toml::node& value = *parsed.get("v");
+  const toml::source_region region = value.source();
+  auto is_index = [](const std::string& seg) { return seg.find_first_not_of("0123456789") == std::string::npos; };
+  auto describe = [](const toml::node& n) -> std::string {
+    if (n.is_table()) return "a table";
+    if (n.is_array_of_tables()) return "an array of tables";
+    if (n.is_array()) return "an array";
+    if (n.is_string()) return "a string";
+    if (n.is_boolean()) return "a boolean";
+    return "a number";
+  };
+  toml::node* here = &root;
+  std::string walked;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string& seg = path[i];
+    const bool last = i + 1 == path.size();
+    const std::string at_name = walked.empty() ? "the scene" : walked;
+    if (toml::table* t = here->as_table()) {
+      if (is_index(seg))
+        fail(at_name + " is a table, not an array: '" + seg + "' is no key of it (indices apply to [[...]] arrays)");
+      if (last) {
+        value.visit([&](auto& v) { t->insert_or_assign(toml::key(seg, region), std::move(v)); });
+        return;
+      }
+      toml::node* next = t->get(seg);
+      if (!next) {
+        if (is_index(path[i + 1]))
+          fail(at_name + " has no '" + seg + "', so it has no entry " + path[i + 1] +
+               " (an index needs an array the scene has)");
+        t->insert_or_assign(toml::key(seg, region), toml::table{});
+        next = t->get(seg);
+      }
+      here = next;
+    } else if (toml::array* a = here->as_array()) {
+      if (!is_index(seg))
+        fail(at_name + " is " + describe(*here) + ": the next part of the key must be an index from 0 to " +
+             std::to_string(a->size() - 1) + ", not '" + seg + "'");
+      const std::size_t k = std::stoul(seg);
+      if (k >= a->size())
+        fail(at_name + " has " + std::to_string(a->size()) + " entr" + (a->size() == 1 ? "y" : "ies") +
+             " (indices 0 to " + std::to_string(a->size() - 1) + "), so index " + seg + " does not exist");
+      if (last) {
+        value.visit([&](auto& v) { a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(k), std::move(v)); });
+        return;
+      }
+      here = a->get(k);
+    } else {
+      fail(at_name + " is " + describe(*here) + ", so it has no '" + seg + "' inside it");
+    }
+    walked += (walked.empty() ? "" : ".") + seg;
+  }
+}
+
 }  // namespace
 
-Scene load_scene_text(const std::string& text, const std::string& path) {
+Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, path);
@@ -554,15 +651,16 @@ Scene load_scene_text(const std::string& text, const std::string& path) {
     throw InputError(at(path, static_cast<int>(e.source().begin.line)) + "not valid TOML: " +
                      std::string(e.description()));
   }
-  return Loader(path).run(root);
+  for (const auto& ov : overrides) apply_override(root, ov, path);
+  return Loader(path, overrides).run(root);
 }
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the scene file (does it exist?)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_scene_text(ss.str(), path);
+  return load_scene_text(ss.str(), path, overrides);
 }
 
 }  // namespace ibdem

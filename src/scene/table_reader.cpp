@@ -11,6 +11,11 @@ std::string at(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
 }
 
+std::string at(const std::string& file, const toml::source_region& src) {
+  if (src.path && src.path->rfind("--set ", 0) == 0) return file + ": " + *src.path + ": ";
+  return at(file, static_cast<int>(src.begin.line));
+}
+
 static std::string show(const toml::node& n) {
   std::ostringstream s;
   if (n.is_string())
@@ -44,7 +49,7 @@ TableReader::TableReader(const toml::table& t, const schema::TableSpec& spec, st
             std::find(sk.only_for.begin(), sk.only_for.end(), type_) != sk.only_for.end())
           known += (known.empty() ? "" : ", ") + sk.name;
       std::string why = key ? " does not apply to type \"" + type_ + "\"" : " is not a known key";
-      throw InputError(at(file_, static_cast<int>(k.source().begin.line)) + where_ + " key '" +
+      throw InputError(at(file_, k.source()) + where_ + " key '" +
                        std::string(k.str()) + "'" + why + "; known keys here: " + known);
     }
   }
@@ -68,7 +73,8 @@ int TableReader::line(std::string_view key) const {
 void TableReader::fail(std::string_view key, const std::string& what) const {
   const toml::node* n = t_.get(key);
   std::string value = n ? " = " + show(*n) : "";
-  throw InputError(at(file_, line(key)) + where_ + " " + std::string(key) + value + ": " + what);
+  throw InputError((n ? at(file_, n->source()) : at(file_, line(key))) + where_ + " " + std::string(key) + value + ": " +
+                   what);
 }
 void TableReader::fail_table(const std::string& what) const {
   throw InputError(at(file_, line()) + where_ + ": " + what);

@@ -62,5 +62,8 @@ class TableReader {
 
 // "file:line: " prefix.
 std::string at(const std::string& file, int line);
+// The same for a node's source; a value set by `--set KEY=VALUE` (whose
+// source path is that option) gives "file: --set KEY=VALUE: ".
+std::string at(const std::string& file, const toml::source_region& src);
 
 }  // namespace ibdem

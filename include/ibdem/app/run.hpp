@@ -2,10 +2,13 @@
 // Running and checking scenes (interface.md "Command line").
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ibdem/scene/scene.hpp"
 
@@ -27,6 +30,11 @@ struct RunResult {
   int exit_code = 0;
   std::string out_dir;
   std::string message;  // why it failed
+  // As in report.json, filled when the run ends (ibdem study reads them).
+  double sim_time = 0, wall_seconds = 0;
+  std::uint64_t dem_steps = 0, gas_steps = 0;
+  // Each probe's summary, in scene order: name, then (key, value) pairs.
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> probes;
 };
 
 // Set by SIGINT / SIGTERM; the run loop stops at the next step.

@@ -125,6 +125,7 @@ struct Scene {
   OutputSpec output;
   RenderSpec render;
 
+  std::vector<std::string> overrides;  // --set KEY=VALUE, in the order given
   std::string resolved_toml;  // the scene with every default filled in
 
   int material_index(const std::string& name) const;  // -1 if absent
