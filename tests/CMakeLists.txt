@@ -63,3 +63,5 @@ ibdem_test(regression_quick_scenes SOURCES regression/quick_scenes.cpp TIMEOUT 9
 add_dependencies(regression_quick_scenes ibdem)
 ibdem_test(unit_plots SOURCES unit/plots.cpp LIBS VTK::IOImage VTK::CommonDataModel)
 add_dependencies(unit_plots ibdem)
+ibdem_test(unit_study SOURCES unit/study.cpp LIBS ibdem_app)
+add_dependencies(unit_study ibdem)

@@ -617,7 +617,8 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
         if (is_index(path[i + 1]))
           fail(at_name + " has no '" + seg + "', so it has no entry " + path[i + 1] +
                " (an index needs an array the scene has)");
-        t->insert_or_assign(toml::key(seg, region), toml::table{});
+        toml::table made = toml::parse("v = {}", opt);  // a table whose source names the option
+        made.get("v")->visit([&](auto& v) { t->insert_or_assign(toml::key(seg, region), std::move(v)); });
         next = t->get(seg);
       }
       here = next;
