@@ -180,7 +180,8 @@ void plot_study(const ibdem::StudyResult& r, const std::string& png) {
   for (const auto& run : r.runs)
     if (run.ok && !run.reference && run.error > 0) {
       std::ostringstream l;
-      l << std::setprecision(3) << run.value << ": " << run.error;
+      // Arrays by their slug (40x60): the legend shows brackets as parentheses.
+      l << std::setprecision(3) << (run.value.find('[') != std::string::npos ? run.slug : run.value) << ": " << run.error;
       c.points.push_back({run.wall_seconds, run.error, l.str()});
     }
   if (r.order_wall) {

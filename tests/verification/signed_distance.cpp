@@ -6,6 +6,7 @@
 // the fluid, outside the solid; the normal points out of the solid.
 #include <catch2/catch.hpp>
 #include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -152,17 +153,20 @@ BandErrors band_errors(const DistanceGrid& grid, const SolidShape& exact, const 
 TEST_CASE("Distance to a tessellated sphere and cylinder: second order in the segment size", "[distance]") {
   for (const Tessellation& t : tessellations()) {
     const auto points = points_near(*t.exact, 0.1 * t.radius, 3000, 7);
-    std::printf("\n%s, r = %g m, %zu points with |d| <= 0.1 r:\n%8s %10s %12s %14s %8s\n", t.name, t.radius,
-                points.size(), "N", "triangles", "max error", "error/chord", "order");
+    std::printf("\n%s, r = %g m, %zu points with |d| <= 0.1 r:\n%8s %10s %12s %14s %8s %10s\n", t.name, t.radius,
+                points.size(), "N", "triangles", "max error", "error/chord", "order", "seconds");
     double previous = 0;
     for (int n : kSegments) {
+      // seconds: building the shape (its search tree) and the queries, for docs/accuracy.md.
+      const auto t0 = std::chrono::steady_clock::now();
       const TriangleSurface s = t.mesh(n);
       const auto mesh = make_mesh_shape(s, t.name);
       double worst = 0;
       for (const Vec<3>& x : points) worst = std::max(worst, std::abs(mesh->distance(x, nullptr) - t.exact->distance(x, nullptr)));
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double chord = t.radius * (1 - std::cos(kPi / n));
       const double order = previous > 0 ? std::log2(previous / worst) : 0;
-      std::printf("%8d %10zu %12.4e %14.4f %8.3f\n", n, s.triangles.size(), worst, worst / chord, order);
+      std::printf("%8d %10zu %12.4e %14.4f %8.3f %10.4f\n", n, s.triangles.size(), worst, worst / chord, order, seconds);
       CHECK(worst <= t.chord_factor * chord);
       // Second order: the error is the chord's sagitta, ~ r (pi/N)^2 / 2;
       // 1.9 leaves room for the random points missing the worst place.
