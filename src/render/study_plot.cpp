@@ -73,9 +73,9 @@ void plot_log_log(const LogLogChart& c, const std::string& png) {
   }
   const LogAxis ax = log_axis(xlo, xhi), ay = log_axis(ylo, yhi);
 
-  OffscreenContext ctx(c.width, c.height);
+  const std::unique_ptr<OffscreenContext> ctx = make_offscreen_context(c.width, c.height);
   vtkNew<vtkGenericOpenGLRenderWindow> window;
-  ctx.attach(window);
+  ctx->attach(window, c.width, c.height);
   const double k = size_factor(c.width, c.height);
   ChartScene scene;
   vtkRenderer* ren = scene.renderer;
