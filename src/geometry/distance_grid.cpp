@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ibdem/util/error.hpp"
+#include "local_distance.hpp"
 
 namespace ibdem {
 
@@ -14,7 +15,8 @@ namespace {
 constexpr std::size_t kMaxBlocks = std::size_t{1} << 26;  // 512 MB of block table and centre distances
 }
 
-DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spacing, double band, int dimensions)
+DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spacing, double band, int dimensions,
+                           const Vec<3>& crop_lower, const Vec<3>& crop_upper)
     : exact_(std::move(exact)), h_(spacing), inv_h_(1 / spacing), band_(band), dims_(dimensions) {
   const auto start = std::chrono::steady_clock::now();
   std::ostringstream where;
@@ -24,12 +26,22 @@ DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spaci
     throw InputError(where.str() + ": spacing and band must be positive numbers");
   if (dimensions != 2 && dimensions != 3) throw InputError(where.str() + ": dimensions must be 2 or 3");
 
-  // Blocks over the bounding box grown by band + 2 h, the grid centred on it.
-  const Vec<3> lo = exact_->lower(), hi = exact_->upper();
+  // Blocks over the bounding box grown by band + 2 h, cropped to the crop
+  // box (if they overlap), the grid centred on it.
   const double grow = band + 2 * spacing, block = kCells * spacing;
+  Vec<3> lo = exact_->lower(), hi = exact_->upper();
+  for (int k = 0; k < dims_; ++k) {
+    lo[k] -= grow;
+    hi[k] += grow;
+    if (std::max(lo[k], crop_lower[k]) < std::min(hi[k], crop_upper[k])) {
+      cropped_ = cropped_ || crop_lower[k] > lo[k] || crop_upper[k] < hi[k];
+      lo[k] = std::max(lo[k], crop_lower[k]);
+      hi[k] = std::min(hi[k], crop_upper[k]);
+    }
+  }
   double total = 1;
   for (int k = 0; k < dims_; ++k) {
-    const double extent = hi[k] - lo[k] + 2 * grow;
+    const double extent = hi[k] - lo[k];
     const double n = std::ceil(extent / block);
     total *= n;
     if (!std::isfinite(extent) || !(n >= 1) || total > static_cast<double>(kMaxBlocks)) {
@@ -39,7 +51,7 @@ DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spaci
       throw InputError(m.str());
     }
     nb_[k] = static_cast<int>(n);
-    origin_[k] = lo[k] - grow - 0.5 * (n * block - extent);
+    origin_[k] = lo[k] - 0.5 * (n * block - extent);
   }
   block_size_ = dims_ == 3 ? kNodes * kNodes * kNodes : kNodes * kNodes;
   const std::size_t blocks = static_cast<std::size_t>(nb_[0]) * nb_[1] * nb_[2];
@@ -74,31 +86,56 @@ DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spaci
   // from its quarter's centre q (1-Lipschitz), with the sign of d_q.
   const double cell_diagonal = h_ * std::sqrt(static_cast<double>(dims_));
   const int quarters = dims_ == 3 ? 8 : 4;
+  // A shape that answers many nearby points at once (the mesh shape: the
+  // triangles near the block once, then each point against them) gets the
+  // block's quarter centres and then its nodes in two batches.
+  const auto* batch = dynamic_cast<const detail::BatchDistance*>(exact_.get());
   std::size_t exact_nodes = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : exact_nodes)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b) {
     if (block_[b] < 0) continue;
     const Vec<3> corner = block_corner(b);
     float* v = values_.data() + static_cast<std::size_t>(block_[b]) * block_size_;
+    Vec<3> centre = corner, qc[8], pending[kNodes * kNodes * kNodes];
+    for (int k = 0; k < dims_; ++k) centre[k] += 0.5 * block;
+    const double radius = half_diagonal * (1 + 1e-12);
+    double dq[8], value[kNodes * kNodes * kNodes];
+    int slot[kNodes * kNodes * kNodes];
     for (int q = 0; q < quarters; ++q) {
       const int qx = 4 * (q & 1), qy = 4 * ((q >> 1) & 1), qz = 4 * (q >> 2);
-      const Vec<3> c{{corner[0] + (qx + 1.5) * h_, corner[1] + (qy + 1.5) * h_,
-                      dims_ == 3 ? corner[2] + (qz + 1.5) * h_ : 0.0}};
-      const double dq = exact_->distance(c, nullptr);
+      qc[q] = {{corner[0] + (qx + 1.5) * h_, corner[1] + (qy + 1.5) * h_, dims_ == 3 ? corner[2] + (qz + 1.5) * h_ : 0.0}};
+    }
+    double dc = 0;
+    if (batch) {
+      dc = exact_->distance(centre, nullptr);
+      batch->distances(centre, dc, radius, qc, quarters, dq);
+    } else {
+      for (int q = 0; q < quarters; ++q) dq[q] = exact_->distance(qc[q], nullptr);
+    }
+    int count = 0;
+    for (int q = 0; q < quarters; ++q) {
+      const int qx = 4 * (q & 1), qy = 4 * ((q >> 1) & 1), qz = 4 * (q >> 2);
       for (int iz = qz; iz < (dims_ == 3 ? qz + 4 : 1); ++iz)
         for (int iy = qy; iy < qy + 4; ++iy)
           for (int ix = qx; ix < qx + 4; ++ix) {
             const Vec<3> x{{corner[0] + ix * h_, corner[1] + iy * h_, corner[2] + iz * h_}};
-            const double bound = std::abs(dq) - norm(x - c);
-            float& value = v[(iz * kNodes + iy) * kNodes + ix];
+            const double bound = std::abs(dq[q]) - norm(x - qc[q]);
+            const int at = (iz * kNodes + iy) * kNodes + ix;
             if (bound > band_ + cell_diagonal) {
-              value = static_cast<float>(dq > 0 ? bound : -bound);
+              v[at] = static_cast<float>(dq[q] > 0 ? bound : -bound);
             } else {
-              value = static_cast<float>(exact_->distance(x, nullptr));
-              ++exact_nodes;
+              pending[count] = x;
+              slot[count++] = at;
             }
           }
     }
+    if (batch) {
+      batch->distances(centre, dc, radius, pending, count, value);
+    } else {
+      for (int i = 0; i < count; ++i) value[i] = exact_->distance(pending[i], nullptr);
+    }
+    for (int i = 0; i < count; ++i) v[slot[i]] = static_cast<float>(value[i]);
+    exact_nodes += count;
   }
 
   stats_.spacing = h_;
@@ -107,7 +144,7 @@ DistanceGrid::DistanceGrid(std::shared_ptr<const SolidShape> exact, double spaci
   stats_.blocks = nb_;
   stats_.blocks_total = blocks;
   stats_.blocks_sampled = static_cast<std::size_t>(next);
-  stats_.exact_queries = blocks + static_cast<std::size_t>(next) * quarters + exact_nodes;
+  stats_.exact_queries = blocks + static_cast<std::size_t>(next) * (quarters + (batch ? 1 : 0)) + exact_nodes;
   stats_.bytes = values_.size() * sizeof(float) + block_.size() * sizeof(std::int32_t) + centre_.size() * sizeof(float);
   stats_.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -178,15 +215,15 @@ std::string DistanceGrid::describe() const {
   std::ostringstream s;
   s.precision(4);
   s << "distance grid, spacing " << h_ << " m, band " << band_ << " m, " << dims_ << "-D"
-    << (dims_ == 2 ? " (z = 0)" : "") << ": " << stats_.blocks_sampled << " of " << stats_.blocks_total
+    << (dims_ == 2 ? " (z = 0)" : "") << (cropped_ ? ", cropped" : "") << ": " << stats_.blocks_sampled << " of " << stats_.blocks_total
     << " blocks of " << kNodes << "^" << dims_ << " nodes sampled, " << stats_.bytes / 1048576.0 << " MB, built in "
     << stats_.build_seconds << " s (" << stats_.exact_queries << " exact queries); over " << exact_->describe();
   return s.str();
 }
 
 std::unique_ptr<SolidShape> make_distance_grid(std::shared_ptr<const SolidShape> exact, double spacing, double band,
-                                               int dimensions) {
-  return std::make_unique<DistanceGrid>(std::move(exact), spacing, band, dimensions);
+                                               int dimensions, const Vec<3>& crop_lower, const Vec<3>& crop_upper) {
+  return std::make_unique<DistanceGrid>(std::move(exact), spacing, band, dimensions, crop_lower, crop_upper);
 }
 
 }  // namespace ibdem

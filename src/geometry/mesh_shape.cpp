@@ -10,9 +10,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "ibdem/geometry/stl_surface.hpp"
+#include "local_distance.hpp"
 
 namespace ibdem {
 namespace {
@@ -21,9 +26,22 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Mesh = CGAL::Surface_mesh<Point>;
 using Side = CGAL::Side_of_triangle_mesh<Mesh, K>;
-using Tree = Side::AABB_tree;  // one tree serves both the distance and the side
+using Tree = Side::AABB_tree;  // one tree serves the distance and the fallback side test
 
-class MeshShape final : public SolidShape {
+Vec<3> unit(const Vec<3>& v) {
+  const double l = norm(v);
+  return l > 0 ? v * (1 / l) : Vec<3>{{0, 0, 0}};
+}
+
+// One triangle, as the queries read it: a corner, two edges, the unit
+// normal, the edge lengths, twice the area, the bounding box.
+struct Face {
+  Vec<3> a, ab, ac, n;
+  double lab, lbc, lac, area2;
+  Vec<3> lo, hi;
+};
+
+class MeshShape final : public SolidShape, public detail::BatchDistance {
  public:
   MeshShape(const TriangleSurface& s, std::string name) : name_(std::move(name)), surface_(s) {
     std::vector<Mesh::Vertex_index> v;
@@ -40,7 +58,10 @@ class MeshShape final : public SolidShape {
       if (mesh_.is_border(h)) throw std::invalid_argument("make_mesh_shape: the surface is not closed");
     surface_bounds(s, lower_, upper_);
     on_surface_ = 1e-10 * norm(upper_ - lower_);
+    scale_ = norm(upper_ - lower_);
+    for (int k = 0; k < 3; ++k) scale_ += std::max(std::abs(lower_[k]), std::abs(upper_[k]));
     mass_ = surface_mass_properties(s);
+    pseudonormals();
     tree_ = std::make_unique<Tree>(mesh_.faces().begin(), mesh_.faces().end(), mesh_);
     tree_->build();
     const auto start = hints();  // copied into the tree's kd-tree
@@ -72,20 +93,198 @@ class MeshShape final : public SolidShape {
     return h;
   }
 
+  // Angle-weighted pseudonormals (Baerentzen & Aanaes, IEEE TVCG 11(3) 2005):
+  // of a face its normal, of an edge the sum of its two faces' normals, of a
+  // vertex the sum of its faces' normals weighted by their angles there.
+  void pseudonormals() {
+    const auto& V = surface_.vertices;
+    const auto& T = surface_.triangles;
+    vertex_normals_.assign(V.size(), Vec<3>::zero());
+    face_edges_.resize(T.size());
+    faces_.resize(T.size());
+    std::unordered_map<std::uint64_t, int> edge_of;  // (low vertex, high vertex) -> edge
+    edge_of.reserve(3 * T.size() / 2);
+    std::vector<Vec<3>> edge_sum;
+    for (std::size_t f = 0; f < T.size(); ++f) {
+      const auto& t = T[f];
+      const Vec<3>& n = normals_[f];
+      Face& F = faces_[f];
+      F.a = V[t[0]];
+      F.ab = V[t[1]] - V[t[0]];
+      F.ac = V[t[2]] - V[t[0]];
+      F.n = n;
+      F.lab = norm(F.ab);
+      F.lac = norm(F.ac);
+      F.lbc = norm(F.ac - F.ab);
+      F.area2 = norm(cross(F.ab, F.ac));
+      for (int k = 0; k < 3; ++k) {
+        F.lo[k] = std::min({V[t[0]][k], V[t[1]][k], V[t[2]][k]});
+        F.hi[k] = std::max({V[t[0]][k], V[t[1]][k], V[t[2]][k]});
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int i = t[k], j = t[(k + 1) % 3], o = t[(k + 2) % 3];
+        // The angle at t[k] between its two edges, by atan2 (accurate at 0 and pi).
+        const Vec<3> u = V[j] - V[i], w = V[o] - V[i];
+        vertex_normals_[i] += n * std::atan2(norm(cross(u, w)), dot(u, w));
+        const std::uint64_t key = (std::uint64_t(std::min(i, j)) << 32) | std::uint64_t(std::max(i, j));
+        const auto [it, added] = edge_of.try_emplace(key, static_cast<int>(edge_sum.size()));
+        if (added) edge_sum.push_back(Vec<3>::zero());
+        edge_sum[it->second] += n;
+        face_edges_[f][k] = it->second;  // edge k: t[k] -> t[k + 1]
+      }
+    }
+    edge_normals_.resize(edge_sum.size());
+    for (std::size_t e = 0; e < edge_sum.size(); ++e) edge_normals_[e] = unit(edge_sum[e]);  // angle pi each
+    for (Vec<3>& n : vertex_normals_) n = unit(n);
+  }
+
+  // The side of x (+1 outside, -1 inside) from the pseudonormal of the
+  // feature of face f that holds c, the closest point of the surface to x
+  // (on f); 0 if that cannot be told for sure. The feature is the Voronoi
+  // region of the triangle that x lies in (the regions of Ericson's
+  // closest-point test: a vertex, an edge or the face). Every region that x
+  // lies in or within `tol` of (rounding) is a candidate: the true one gives
+  // the right sign (the theorem), a neighbouring one the same sign near the
+  // common boundary, so the candidates must all agree, each by more than
+  // the rounding of x - c.
+  int pseudonormal_side(const Vec<3>& x, std::size_t f, const Vec<3>& c) const {
+    const Face& F = faces_[f];
+    const auto& t = surface_.triangles[f];
+    const Vec<3> ap = x - F.a, bp = ap - F.ab, cp = ap - F.ac;
+    const double d1 = dot(F.ab, ap), d2 = dot(F.ac, ap), d3 = dot(F.ab, bp), d4 = dot(F.ac, bp);
+    const double d5 = dot(F.ab, cp), d6 = dot(F.ac, cp);
+    const double va = d3 * d6 - d5 * d4, vb = d5 * d2 - d1 * d6, vc = d1 * d4 - d3 * d2;
+    const double lab = F.lab, lac = F.lac, lbc = F.lbc, area2 = F.area2;
+    if (!(area2 > 0 && lab > 0 && lac > 0 && lbc > 0)) return 0;
+    // Region conditions g >= 0 as lengths: distances of x from the planes
+    // that bound the regions.
+    const double ga = va / (area2 * lbc), gb = vb / (area2 * lac), gc = vc / (area2 * lab);
+    const double g[7][3] = {
+        {ga, gb, gc},                                  // the face
+        {-gc, d1 / lab, -d3 / lab},                    // edge ab (edge 0)
+        {-ga, (d4 - d3) / lbc, (d5 - d6) / lbc},       // edge bc (edge 1)
+        {-gb, d2 / lac, -d6 / lac},                    // edge ca (edge 2)
+        {-d1 / lab, -d2 / lac, -d1 / lab},             // vertex a
+        {d3 / lab, (d3 - d4) / lbc, d3 / lab},         // vertex b
+        {d6 / lac, (d6 - d5) / lbc, d6 / lac},         // vertex c
+    };
+    const double amax = std::max({std::abs(ap[0]), std::abs(ap[1]), std::abs(ap[2])});
+    const double tol = 1e-9 * (scale_ + amax);
+    const double eps = 1e-12 * (scale_ + std::max({std::abs(x[0]), std::abs(x[1]), std::abs(x[2])}));
+    const Vec<3> r = x - c;
+    int side = 0;
+    for (int k = 0; k < 7; ++k) {
+      if (std::min({g[k][0], g[k][1], g[k][2]}) < -tol) continue;
+      const Vec<3>& n = k == 0   ? F.n
+                        : k <= 3 ? edge_normals_[face_edges_[f][k - 1]]
+                                 : vertex_normals_[t[k - 4]];
+      const double s = dot(r, n);
+      if (!(std::abs(s) > eps)) return 0;
+      const int here = s > 0 ? 1 : -1;
+      if (side != 0 && here != side) return 0;
+      side = here;
+    }
+    return side;
+  }
+
   double distance(const Vec<3>& x, Vec<3>* n) const override {
     const Point p(x[0], x[1], x[2]);
-    const auto [c, face] = tree_->closest_point_and_primitive(p);
-    const Vec<3> r{{x[0] - c.x(), x[1] - c.y(), x[2] - c.z()}};
+    const auto [cp, face] = tree_->closest_point_and_primitive(p);
+    const Vec<3> c{{cp.x(), cp.y(), cp.z()}};
+    const Vec<3> r = x - c;
     const double d = norm(r);
-    const CGAL::Bounded_side side = (*side_)(p);
-    if (side == CGAL::ON_BOUNDARY) {
-      if (n) *n = normals_[face];
-      return 0;
+    const std::size_t f = face.idx();
+    int s = pseudonormal_side(x, f, c);
+    if (s == 0) {
+      // Fallback (x on or within rounding of the surface, or candidate
+      // features that disagree): ray parity with exact predicates.
+      const CGAL::Bounded_side side = (*side_)(p);
+      if (side == CGAL::ON_BOUNDARY) {
+        if (n) *n = normals_[f];
+        return 0;
+      }
+      s = side == CGAL::ON_UNBOUNDED_SIDE ? 1 : -1;
     }
-    const double s = side == CGAL::ON_UNBOUNDED_SIDE ? 1.0 : -1.0;
-    if (n) *n = d > on_surface_ ? r * (s / d) : normals_[face];
+    if (n) *n = d > on_surface_ ? r * (s / d) : normals_[f];
     return s * d;
   }
+
+  // Closest point of face f to x (Ericson, Real-Time Collision Detection, 5.1.5).
+  Vec<3> closest_on_face(const Vec<3>& x, std::size_t f) const {
+    const Face& F = faces_[f];
+    const Vec<3> ap = x - F.a;
+    const double d1 = dot(F.ab, ap), d2 = dot(F.ac, ap);
+    if (d1 <= 0 && d2 <= 0) return F.a;
+    const Vec<3> bp = ap - F.ab;
+    const double d3 = dot(F.ab, bp), d4 = dot(F.ac, bp);
+    if (d3 >= 0 && d4 <= d3) return F.a + F.ab;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return F.a + F.ab * (d1 / (d1 - d3));
+    const Vec<3> cp = ap - F.ac;
+    const double d5 = dot(F.ab, cp), d6 = dot(F.ac, cp);
+    if (d6 >= 0 && d5 <= d6) return F.a + F.ac;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return F.a + F.ac * (d2 / (d2 - d6));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+      return F.a + F.ab + (F.ac - F.ab) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    const double denom = 1 / (va + vb + vc);
+    return F.a + F.ab * (vb * denom) + F.ac * (vc * denom);
+  }
+
+  // The grid build's batches (local_distance.hpp): the triangles within
+  // |centre_distance| + 2 radius of the centre hold the closest point of
+  // every x within radius of it; sorted by their distance to the centre,
+  // scanned per point with two lower bounds (that distance less |x -
+  // centre|, the distance to the triangle's bounding box and to its plane).
+  void distances(const Vec<3>& centre, double centre_distance, double radius, const Vec<3>* x, std::size_t count,
+                 double* d) const override {
+    const double reach = std::abs(centre_distance) + 2 * radius;
+    std::vector<Tree::Primitive_id> hit;
+    tree_->all_intersected_primitives(K::Iso_cuboid_3(centre[0] - reach, centre[1] - reach, centre[2] - reach,
+                                                      centre[0] + reach, centre[1] + reach, centre[2] + reach),
+                                      std::back_inserter(hit));
+    std::vector<std::pair<double, std::size_t>> near;  // (distance to the centre, face)
+    near.reserve(hit.size());
+    for (auto h : hit) {
+      const std::size_t f = h.idx();
+      const double dc = norm(centre - closest_on_face(centre, f));
+      if (dc <= reach) near.emplace_back(dc, f);
+    }
+    std::sort(near.begin(), near.end());
+    for (std::size_t i = 0; i < count; ++i) {
+      const double rx = norm(x[i] - centre);
+      double best = 1e300;
+      std::size_t bf = 0;
+      Vec<3> bc{{0, 0, 0}};
+      if (rx <= radius) {
+        for (const auto& [dc, f] : near) {
+          const double lower = dc - rx;
+          if (lower > 0 && lower * lower >= best) break;
+          const Face& F = faces_[f];
+          double box = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double out = std::max({F.lo[k] - x[i][k], x[i][k] - F.hi[k], 0.0});
+            box += out * out;
+          }
+          if (box >= best) continue;
+          const double plane = dot(x[i] - F.a, F.n);
+          if (plane * plane >= best) continue;
+          const Vec<3> c = closest_on_face(x[i], f);
+          const Vec<3> r = x[i] - c;
+          const double d2 = dot(r, r);
+          if (d2 < best) {
+            best = d2;
+            bf = f;
+            bc = c;
+          }
+        }
+      }
+      const int s = best < 1e300 ? pseudonormal_side(x[i], bf, bc) : 0;
+      d[i] = s != 0 ? s * std::sqrt(best) : distance(x[i], nullptr);
+    }
+  }
+
   Vec<3> lower() const override { return lower_; }
   Vec<3> upper() const override { return upper_; }
   MassProperties mass_properties() const override { return mass_; }
@@ -99,11 +298,14 @@ class MeshShape final : public SolidShape {
 
  private:
   std::string name_;
-  TriangleSurface surface_;  // for display
+  TriangleSurface surface_;  // for display, and the pseudonormals' topology
   Mesh mesh_;
   std::vector<Vec<3>> normals_;  // per face index
+  std::vector<Face> faces_;
+  std::vector<std::array<int, 3>> face_edges_;  // edge k of face f: triangles[f][k] -> [k + 1]
+  std::vector<Vec<3>> edge_normals_, vertex_normals_;
   Vec<3> lower_, upper_;
-  double on_surface_;
+  double on_surface_, scale_;
   MassProperties mass_;
   std::unique_ptr<Tree> tree_;
   std::unique_ptr<Side> side_;

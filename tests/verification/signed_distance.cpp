@@ -8,7 +8,9 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <functional>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/geometry/solid_shape.hpp"
 #include "ibdem/geometry/triangle_surface.hpp"
+#include "../src/geometry/local_distance.hpp"  // the grid build's batches (internal)
 
 using namespace ibdem;
 
@@ -67,6 +70,125 @@ TriangleSurface cylinder(double r, double length, int n) {
     s.triangles.push_back({bottom, b1, b0});
   }
   return s;
+}
+
+// An L-shaped prism (non-convex: a concave edge along z at (a, a), saddle
+// vertices at its ends), |z| <= h, the L {0 < x < 2a, 0 < y < a} united with
+// {0 < x < a, 0 < y < 2a}; caps as fans from the reflex corner.
+TriangleSurface l_prism(double a, double h) {
+  TriangleSurface s;
+  const double P[6][2] = {{0, 0}, {2 * a, 0}, {2 * a, a}, {a, a}, {a, 2 * a}, {0, 2 * a}};
+  for (const auto& q : P) {
+    s.vertices.push_back({{q[0], q[1], -h}});
+    s.vertices.push_back({{q[0], q[1], h}});
+  }
+  for (int i = 0; i < 6; ++i) {
+    const int b0 = 2 * i, t0 = b0 + 1, b1 = 2 * ((i + 1) % 6), t1 = b1 + 1;
+    s.triangles.push_back({b0, b1, t1});
+    s.triangles.push_back({b0, t1, t0});
+  }
+  for (int i : {4, 5, 0, 1}) {  // fans from corner 3: (3, 4, 5), (3, 5, 0), (3, 0, 1), (3, 1, 2)
+    const int j = (i + 1) % 6;
+    s.triangles.push_back({2 * 3 + 1, 2 * i + 1, 2 * j + 1});
+    s.triangles.push_back({2 * 3, 2 * j, 2 * i});
+  }
+  return s;
+}
+
+// The side of the L-prism: +1 outside, -1 inside, 0 on its surface.
+int l_prism_side(const Vec<3>& x, double a, double h) {
+  auto in_box = [&](double x1, double y1) {  // -1 inside (open), 0 on the boundary, +1 outside (closed)
+    const double m = std::min({x[0], x1 - x[0], x[1], y1 - x[1], x[2] + h, h - x[2]});
+    return m > 0 ? -1 : m == 0 ? 0 : 1;
+  };
+  const int u = in_box(2 * a, a), v = in_box(a, 2 * a);
+  if (u < 0 || v < 0) return -1;
+  if (u > 0 && v > 0) return 1;
+  return 0;  // on a boundary of one box and not inside the other: on the surface, or on the internal wall
+}
+
+// Angle-weighted pseudonormals (Baerentzen & Aanaes 2005) computed here
+// independently of mesh_shape.cpp: per vertex, per edge (as a map from the
+// ordered vertex pair), per face.
+struct Pseudonormals {
+  std::vector<Vec<3>> vertex, face;
+  std::vector<std::array<int, 2>> edges;
+  std::vector<Vec<3>> edge;
+  std::vector<std::vector<int>> vertex_faces;
+};
+
+Pseudonormals pseudonormals(const TriangleSurface& s) {
+  Pseudonormals p;
+  p.vertex.assign(s.vertices.size(), Vec<3>::zero());
+  p.vertex_faces.resize(s.vertices.size());
+  std::map<std::pair<int, int>, int> index;
+  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+    const auto& t = s.triangles[f];
+    Vec<3> n = cross(s.vertices[t[1]] - s.vertices[t[0]], s.vertices[t[2]] - s.vertices[t[0]]);
+    n = n * (1 / norm(n));
+    p.face.push_back(n);
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[k], j = t[(k + 1) % 3], o = t[(k + 2) % 3];
+      const Vec<3> u = s.vertices[j] - s.vertices[i], w = s.vertices[o] - s.vertices[i];
+      p.vertex[i] += n * std::acos(dot(u, w) / (norm(u) * norm(w)));
+      p.vertex_faces[i].push_back(static_cast<int>(f));
+      const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+      auto it = index.find(key);
+      if (it == index.end()) {
+        it = index.emplace(key, static_cast<int>(p.edges.size())).first;
+        p.edges.push_back({key.first, key.second});
+        p.edge.push_back(Vec<3>::zero());
+      }
+      p.edge[it->second] += n;
+    }
+  }
+  for (Vec<3>& n : p.vertex) n = n * (1 / norm(n));
+  for (Vec<3>& n : p.edge) n = n * (1 / norm(n));
+  return p;
+}
+
+// Points off every feature along directions where the side is known: each
+// vertex, edge midpoint and centroid moved by +-t along its pseudonormal
+// (inside the feature's Voronoi region), and each vertex and edge midpoint
+// moved along the normal of each face touching it (on the boundary between
+// the Voronoi regions of the face and the feature: the hardest place for the
+// feature classification). `expected(x)`: +1, -1, 0 to skip.
+struct SignCount {
+  std::size_t checked = 0, wrong = 0;
+};
+
+SignCount feature_signs(const SolidShape& mesh, const TriangleSurface& s, const std::function<int(const Vec<3>&, int)>& expected,
+                        const std::vector<double>& steps) {
+  const Pseudonormals pn = pseudonormals(s);
+  SignCount c;
+  auto check = [&](const Vec<3>& p, const Vec<3>& n) {
+    for (double t : steps)
+      for (int side : {1, -1}) {
+        const Vec<3> x = p + n * (side * t);
+        const int e = expected(x, side);
+        if (e == 0) continue;
+        ++c.checked;
+        const double d = mesh.distance(x, nullptr);
+        c.wrong += !(e > 0 ? d > 0 : d < 0);
+      }
+  };
+  for (std::size_t v = 0; v < s.vertices.size(); ++v) {
+    check(s.vertices[v], pn.vertex[v]);
+    for (int f : pn.vertex_faces[v]) check(s.vertices[v], pn.face[f]);
+  }
+  for (std::size_t e = 0; e < pn.edges.size(); ++e) {
+    const Vec<3> m = (s.vertices[pn.edges[e][0]] + s.vertices[pn.edges[e][1]]) * 0.5;
+    check(m, pn.edge[e]);
+    check(s.vertices[pn.edges[e][0]], pn.edge[e]);  // the edge/vertex boundary
+  }
+  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+    const auto& t = s.triangles[f];
+    const Vec<3> g = (s.vertices[t[0]] + s.vertices[t[1]] + s.vertices[t[2]]) * (1.0 / 3);
+    check(g, pn.face[f]);
+    // Points of each edge moved along this face's normal: face/edge boundary.
+    for (int k = 0; k < 3; ++k) check((s.vertices[t[k]] * 0.75 + s.vertices[t[(k + 1) % 3]] * 0.25), pn.face[f]);
+  }
+  return c;
 }
 
 // Points x with |analytic distance| <= band, uniform in the grown box.
@@ -386,4 +508,155 @@ TEST_CASE("Concurrent queries give the serial answers", "[distance][threads]") {
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(points.size()); ++i)
     parallel[i] = mesh->distance(points[i], nullptr);
   CHECK(serial == parallel);
+}
+
+TEST_CASE("The sign from pseudonormals: in and on the Voronoi regions of vertices, edges, faces", "[distance][sign]") {
+  // mesh_shape.cpp takes the side from the angle-weighted pseudonormal of
+  // the feature holding the closest point (Baerentzen & Aanaes 2005). Points
+  // along each feature's pseudonormal lie inside its Voronoi region; points
+  // along a touching face's normal lie on the boundary between the regions
+  // (where the classification is decided by rounding).
+  const std::vector<double> steps = {1e-7, 1e-10, 1e-13};  // m, for r = 1 mm
+  for (const Tessellation& t : tessellations()) {
+    const TriangleSurface s = t.mesh(64);
+    const auto mesh = make_mesh_shape(s, t.name);
+    // Convex: inside iff behind every face plane; skip points within
+    // rounding of a plane (on the surface: a rim vertex moved along the cap
+    // normal into the side wall).
+    const Pseudonormals pn = pseudonormals(s);
+    auto expected = [&](const Vec<3>& x, int) {
+      double m = -1e300;
+      for (std::size_t f = 0; f < s.triangles.size(); ++f) m = std::max(m, dot(x - s.vertices[s.triangles[f][0]], pn.face[f]));
+      return std::abs(m) < 1e-17 ? 0 : m > 0 ? 1 : -1;
+    };
+    const SignCount c = feature_signs(*mesh, s, expected, steps);
+    std::printf("\n%s, N = 64: %zu points in or on the Voronoi regions of the features, %zu with the wrong sign\n",
+                t.name, c.checked, c.wrong);
+    CHECK(c.checked > 10000);
+    CHECK(c.wrong == 0);
+  }
+  // Non-convex: the L-prism's concave edge and saddle vertices, against the
+  // exact side of the L.
+  const double a = 1e-3, h = 0.7e-3;
+  const TriangleSurface L = l_prism(a, h);
+  const auto mesh = make_mesh_shape(L, "L-prism");
+  const SignCount c = feature_signs(*mesh, L, [&](const Vec<3>& x, int) { return l_prism_side(x, a, h); },
+                                    {1e-4, 1e-7, 1e-10, 1e-13, 1e-16});
+  std::printf("L-prism (concave edge, saddle vertices): %zu points in or on the Voronoi regions, %zu wrong\n", c.checked,
+              c.wrong);
+  CHECK(c.checked > 500);
+  CHECK(c.wrong == 0);
+  std::mt19937_64 rng(37);
+  std::size_t random = 0, wrong = 0;
+  for (double spread : {1e-3, 1e-6, 1e-9}) {
+    // Random points near random surface points (of each face).
+    for (int i = 0; i < 20000; ++i) {
+      const auto& tri = L.triangles[i % L.triangles.size()];
+      std::uniform_real_distribution<double> u(0, 1), w(-spread, spread);
+      double b1 = u(rng), b2 = u(rng);
+      if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+      Vec<3> x = L.vertices[tri[0]] * (1 - b1 - b2) + L.vertices[tri[1]] * b1 + L.vertices[tri[2]] * b2;
+      for (int k = 0; k < 3; ++k) x[k] += w(rng);
+      const int e = l_prism_side(x, a, h);
+      if (e == 0) continue;
+      ++random;
+      const double d = mesh->distance(x, nullptr);
+      wrong += !(e > 0 ? d > 0 : d < 0);
+    }
+  }
+  std::printf("L-prism: %zu random points within 1 mm, 1 um, 1 nm of the faces, %zu wrong\n", random, wrong);
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("Far from the surface: the sign, the distance, the inverted shape", "[distance][sign]") {
+  const double r = 1e-3;
+  const auto mesh = make_mesh_shape(cylinder(r, 4 * r, 64), "cylinder");
+  const auto inverted = make_inverted(make_mesh_shape(cylinder(r, 4 * r, 64), "cylinder"));
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> g(0, 1);
+  std::size_t wrong = 0;
+  for (double R : {1e-2, 1.0, 1e2, 1e4}) {
+    for (int i = 0; i < 2000; ++i) {
+      Vec<3> u{{g(rng), g(rng), g(rng)}};
+      const Vec<3> x = u * (R / norm(u));
+      Vec<3> n;
+      const double d = mesh->distance(x, &n), di = inverted->distance(x, nullptr);
+      wrong += !(d > 0) + !(di < 0);
+      // The surface lies within sqrt(r^2 + (2 r)^2) of the origin.
+      CHECK(d >= R - std::sqrt(5.0) * r - 1e-15 * R);
+      CHECK(d <= R);
+      CHECK(di == -d);
+      CHECK(dot(n, x) > 0);
+    }
+  }
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("Batched distances of the grid build equal the single queries", "[distance][grid]") {
+  // distance_grid.cpp asks the mesh shape for the nodes of a quarter block
+  // at once (local_distance.hpp): the same distances, the same signs.
+  const double a = 1e-3, h = 0.7e-3;
+  std::vector<std::pair<const char*, std::shared_ptr<const SolidShape>>> shapes = {
+      {"L-prism", make_mesh_shape(l_prism(a, h), "L-prism")},
+      {"sphere", make_mesh_shape(uv_sphere(1e-3, 32), "sphere")},
+      {"tube", make_stl_shape(std::string(IBDEM_SOURCE_DIR) + "/geometry/tube_d5mm.stl", 1.0)}};
+  std::mt19937_64 rng(43);
+  for (const auto& [name, shape] : shapes) {
+    const auto* batch = dynamic_cast<const detail::BatchDistance*>(shape.get());
+    REQUIRE(batch != nullptr);
+    const Vec<3> lo = shape->lower(), hi = shape->upper();
+    std::size_t points = 0;
+    double worst = 0;
+    for (int c = 0; c < 300; ++c) {
+      Vec<3> centre;
+      for (int k = 0; k < 3; ++k) centre[k] = std::uniform_real_distribution<double>(lo[k] - 2e-4, hi[k] + 2e-4)(rng);
+      const double radius = std::uniform_real_distribution<double>(1e-6, 2e-4)(rng);
+      std::vector<Vec<3>> x(64);
+      std::uniform_real_distribution<double> u(-radius / std::sqrt(3.0), radius / std::sqrt(3.0));
+      for (auto& p : x) p = centre + Vec<3>{{u(rng), u(rng), u(rng)}};
+      x[0] = centre;
+      std::vector<double> d(x.size());
+      batch->distances(centre, shape->distance(centre, nullptr), radius, x.data(), x.size(), d.data());
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double e = shape->distance(x[i], nullptr);
+        REQUIRE((d[i] > 0) == (e > 0));
+        worst = std::max(worst, std::abs(d[i] - e));
+        ++points;
+      }
+    }
+    std::printf("batched distances, %s: %zu points, largest |batch - single| %.3e m\n", name, points, worst);
+    CHECK(worst <= 1e-17);  // rounding of the closest point (CGAL's or Ericson's)
+  }
+}
+
+TEST_CASE("A cropped grid: interpolated inside the crop, exact outside it", "[grid][crop]") {
+  // The pipe of the pneumatic scenes, 12 mm long, cropped to 3 mm of its
+  // length as body_shape.cpp crops a fixed body to the domain.
+  auto pipe = std::shared_ptr<const SolidShape>(make_stl_shape(std::string(IBDEM_SOURCE_DIR) + "/geometry/pipe_d6mm.stl", 1.0));
+  const double h = 5e-5, band = 3e-4;
+  const Vec<3> clo{{-1.5e-3, -1, -1}}, chi{{1.5e-3, 1, 1}};
+  const DistanceGrid full(pipe, h, band, 3), cropped(pipe, h, band, 3, clo, chi);
+  std::printf("\n%s\n%s\n", full.describe().c_str(), cropped.describe().c_str());
+  CHECK(cropped.stats().bytes < full.stats().bytes / 2);
+  std::mt19937_64 rng(47);
+  std::size_t inside = 0, outside = 0;
+  for (const Vec<3>& x : points_near(*pipe, 0.8 * band, 4000, 53)) {
+    double d, dc;
+    const auto lf = full.lookup(x, &d, nullptr);
+    const bool in = x[0] >= clo[0] && x[0] <= chi[0];
+    if (in) {
+      ++inside;
+      // The same nodes (the crop keeps the grid's spacing, not its origin):
+      // both interpolate the same distance within the grid error.
+      REQUIRE(cropped.lookup(x, &dc, nullptr) == DistanceGrid::Lookup::interpolated);
+      CHECK(lf == DistanceGrid::Lookup::interpolated);
+      CHECK(std::abs(dc - d) <= 2e-6);
+    } else if (std::abs(x[0]) > chi[0] + band + 3 * h) {
+      ++outside;
+      CHECK(cropped.lookup(x, &dc, nullptr) == DistanceGrid::Lookup::outside);
+      CHECK(cropped.distance(x, nullptr) == pipe->distance(x, nullptr));
+    }
+  }
+  CHECK(inside > 500);
+  CHECK(outside > 500);
 }

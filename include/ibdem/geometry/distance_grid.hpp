@@ -16,6 +16,11 @@
 // bilinear, normal in the plane: right for shapes that are prisms along z
 // near z = 0, such as the 2-D tube); queries off z = 0 go to the exact shape.
 //
+// Crop (crop_lower, crop_upper, body frame, default unbounded): the grid
+// covers only the part of the grown bounding box inside the crop box (on
+// the axes where they overlap), e.g. the part of a fixed body inside the
+// domain; queries outside it go to the exact shape as any outside the grid.
+//
 // Error inside the band (docs/geometry.md): for a smooth distance,
 // |d_grid - d| <= (h^2 / 8) (max|d_xx| + max|d_yy| + max|d_zz|) <=
 // D h^2 kappa / 8, kappa the largest curvature of the level sets within the
@@ -55,7 +60,10 @@ class DistanceGrid final : public SolidShape {
   // threads, so exact->distance() must be safe to call concurrently (that of
   // every ibdem shape is). Throws InputError for bad arguments or a grid of
   // more than 2^26 blocks (an unbounded shape in 3-D).
-  DistanceGrid(std::shared_ptr<const SolidShape> exact, double spacing, double band, int dimensions);
+  DistanceGrid(std::shared_ptr<const SolidShape> exact, double spacing, double band, int dimensions,
+               const Vec<3>& crop_lower = Vec<3>{{-kUnbounded, -kUnbounded, -kUnbounded}},
+               const Vec<3>& crop_upper = Vec<3>{{kUnbounded, kUnbounded, kUnbounded}});
+  static constexpr double kUnbounded = 1e300;
 
   // The fast path: no allocation, no virtual call. n may be null.
   Lookup lookup(const Vec<3>& x, double* d, Vec<3>* n) const noexcept;
@@ -69,7 +77,7 @@ class DistanceGrid final : public SolidShape {
                     int resolution = 64) const override {
     exact_->surface_mesh(points, triangles, resolution);
   }
-  // "distance grid, spacing .. m, band .. m, 3-D: K of N blocks sampled,
+  // "distance grid, spacing .. m, band .. m, 3-D[, cropped]: K of N blocks sampled,
   // .. MB, built in .. s (.. exact queries); over <exact>"
   std::string describe() const override;
 
@@ -84,6 +92,7 @@ class DistanceGrid final : public SolidShape {
   Vec<3> origin_{{0, 0, 0}};  // the first node
   double h_, inv_h_, band_;
   int dims_;
+  bool cropped_ = false;
   std::array<int, 3> nb_{{1, 1, 1}};  // blocks per axis
   int block_size_;                    // nodes per block: kNodes^dims
   std::vector<std::int32_t> block_;   // first node value / block_size_, or -1: outside the band
@@ -93,7 +102,9 @@ class DistanceGrid final : public SolidShape {
 };
 
 // The grid as a SolidShape (distance() with the exact fallback).
-std::unique_ptr<SolidShape> make_distance_grid(std::shared_ptr<const SolidShape> exact, double spacing, double band,
-                                               int dimensions);
+std::unique_ptr<SolidShape> make_distance_grid(
+    std::shared_ptr<const SolidShape> exact, double spacing, double band, int dimensions,
+    const Vec<3>& crop_lower = Vec<3>{{-DistanceGrid::kUnbounded, -DistanceGrid::kUnbounded, -DistanceGrid::kUnbounded}},
+    const Vec<3>& crop_upper = Vec<3>{{DistanceGrid::kUnbounded, DistanceGrid::kUnbounded, DistanceGrid::kUnbounded}});
 
 }  // namespace ibdem
