@@ -4,7 +4,7 @@
 // of the static tube, and the set-up time of the quick pneumatic scene.
 // Prints medians over --repeat runs.
 //
-//   build/bench/ibdem_geometry_bench [--repeat 3] [--points 20000] [--no-run]
+//   build/bench/ibdem_geometry_bench [--repeat 3] [--points 20000] [--no-run] [--exact-only]
 //                                    [--ibdem build/ibdem] [--source DIR]
 //
 // --no-run skips the quick pneumatic scene (run as `ibdem run ... --threads 1`
@@ -180,16 +180,17 @@ double quick_setup(const std::string& ibdem, const std::string& scene, int repea
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   int repeat = 3, points = 20000;
-  bool run = true;
+  bool run = true, exact_only = false;
   std::string source = IBDEM_SOURCE_DIR, ibdem = IBDEM_BINARY;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--points") && i + 1 < argc) points = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-run")) run = false;
+    else if (!std::strcmp(argv[i], "--exact-only")) exact_only = true;
     else if (!std::strcmp(argv[i], "--ibdem") && i + 1 < argc) ibdem = argv[++i];
     else if (!std::strcmp(argv[i], "--source") && i + 1 < argc) source = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--points N] [--no-run] [--ibdem PATH] [--source DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--points N] [--no-run] [--exact-only] [--ibdem PATH] [--source DIR]\n", argv[0]);
       return 2;
     }
   }
@@ -204,6 +205,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (exact_only) return 0;
   std::printf("\ndistance grids as the scenes build them (make_body_shape, spacing 0.1 r_min):\n");
   for (const char* f : {"scenes/pneumatic_conveying_mu005.toml", "scenes/fluidized_tube_static.toml"}) {
     const Scene s = load_scene(source + "/" + f);

@@ -9,8 +9,8 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <iterator>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -26,7 +26,7 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Mesh = CGAL::Surface_mesh<Point>;
 using Side = CGAL::Side_of_triangle_mesh<Mesh, K>;
-using Tree = Side::AABB_tree;  // one tree serves the distance and the fallback side test
+using Tree = Side::AABB_tree;  // CGAL's tree: only for the fallback side test
 
 Vec<3> unit(const Vec<3>& v) {
   const double l = norm(v);
@@ -62,36 +62,18 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
     for (int k = 0; k < 3; ++k) scale_ += std::max(std::abs(lower_[k]), std::abs(upper_[k]));
     mass_ = surface_mass_properties(s);
     pseudonormals();
+    std::vector<int> order(faces_.size());
+    for (std::size_t f = 0; f < order.size(); ++f) order[f] = static_cast<int>(f);
+    nodes_.reserve(2 * faces_.size() / kLeaf + 2);
+    build_hierarchy(order, 0, static_cast<int>(order.size()));
+    leaf_faces_ = std::move(order);
+    // CGAL's tree serves only the fallback side test (ray parity).
     tree_ = std::make_unique<Tree>(mesh_.faces().begin(), mesh_.faces().end(), mesh_);
     tree_->build();
-    const auto start = hints();  // copied into the tree's kd-tree
-    tree_->accelerate_distance_queries(start.begin(), start.end());
     side_ = std::make_unique<Side>(*tree_);
   }
   MeshShape(const MeshShape&) = delete;  // the tree points into mesh_
   MeshShape& operator=(const MeshShape&) = delete;
-
-  // Start points of the closest-point search. CGAL's default is one vertex
-  // per triangle; on long slivers (the side of a tessellated tube, 10 mm by
-  // 61 um) the nearest of them can be half a tube away, and the search
-  // starts from a poor bound: 9.4 us a query on the tube, 2.4 us with these
-  // hints, each centroid and points every diagonal/64 along longer edges.
-  std::vector<Tree::Point_and_primitive_id> hints() const {
-    const double spacing = norm(upper_ - lower_) / 64;
-    std::vector<Tree::Point_and_primitive_id> h;
-    for (auto f : mesh_.faces()) {
-      Point p[3];
-      int c = 0;
-      for (auto v : mesh_.vertices_around_face(mesh_.halfedge(f))) p[c++] = mesh_.point(v);
-      h.emplace_back(CGAL::centroid(p[0], p[1], p[2]), f);
-      for (int e = 0; e < 3; ++e) {
-        const Point &a = p[e], &b = p[(e + 1) % 3];
-        const int n = std::min(64, static_cast<int>(std::sqrt(CGAL::squared_distance(a, b)) / spacing));
-        for (int i = 1; i <= n; ++i) h.emplace_back(CGAL::barycenter(a, 1.0 - double(i) / (n + 1), b, double(i) / (n + 1)), f);
-      }
-    }
-    return h;
-  }
 
   // Angle-weighted pseudonormals (Baerentzen & Aanaes, IEEE TVCG 11(3) 2005):
   // of a face its normal, of an edge the sum of its two faces' normals, of a
@@ -187,18 +169,115 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
     return side;
   }
 
+  // Bounding-box hierarchy of the faces for the closest-point search
+  // (replaces CGAL's AABB tree search and its kd-tree of start points: the
+  // same answer, 2-3 x faster): median split of the centroids along the
+  // longest axis, leaves of up to kLeaf faces.
+  static constexpr int kLeaf = 4;
+  struct Node {
+    Vec<3> lo, hi;
+    int first, count;  // leaf: leaf_faces_[first, first + count); inner (count 0): children first, second
+    int second;
+  };
+  int build_hierarchy(std::vector<int>& order, int begin, int end) {
+    const int at = static_cast<int>(nodes_.size());
+    nodes_.push_back({});
+    Node node{};
+    node.lo = {{1e300, 1e300, 1e300}};
+    node.hi = {{-1e300, -1e300, -1e300}};
+    Vec<3> clo = node.lo, chi = node.hi;
+    for (int i = begin; i < end; ++i) {
+      const Face& F = faces_[order[i]];
+      for (int k = 0; k < 3; ++k) {
+        node.lo[k] = std::min(node.lo[k], F.lo[k]);
+        node.hi[k] = std::max(node.hi[k], F.hi[k]);
+        const double c = 0.5 * (F.lo[k] + F.hi[k]);
+        clo[k] = std::min(clo[k], c);
+        chi[k] = std::max(chi[k], c);
+      }
+    }
+    if (end - begin <= kLeaf) {
+      node.first = begin;
+      node.count = end - begin;
+    } else {
+      int axis = 0;
+      for (int k = 1; k < 3; ++k)
+        if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+      const int mid = (begin + end) / 2;
+      std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int a, int b) {
+        return faces_[a].lo[axis] + faces_[a].hi[axis] < faces_[b].lo[axis] + faces_[b].hi[axis];
+      });
+      node.count = 0;
+      node.first = build_hierarchy(order, begin, mid);
+      node.second = build_hierarchy(order, mid, end);
+    }
+    nodes_[at] = node;
+    return at;
+  }
+
+  static double box_distance2(const Vec<3>& x, const Vec<3>& lo, const Vec<3>& hi) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double out = std::max({lo[k] - x[k], x[k] - hi[k], 0.0});
+      s += out * out;
+    }
+    return s;
+  }
+
+  // The closest point c of the surface to x, its face and squared distance.
+  void closest(const Vec<3>& x, std::size_t& face, Vec<3>& c, double& best) const {
+    best = 1e300;
+    face = 0;
+    std::pair<double, int> stack[128];
+    int top = 0;
+    stack[top++] = {box_distance2(x, nodes_[0].lo, nodes_[0].hi), 0};
+    while (top > 0) {
+      const auto [bd, at] = stack[--top];
+      if (bd >= best) continue;
+      const Node& node = nodes_[at];
+      if (node.count > 0) {
+        for (int i = node.first; i < node.first + node.count; ++i) {
+          const int f = leaf_faces_[i];
+          const Face& F = faces_[f];
+          const double plane = dot(x - F.a, F.n);
+          if (plane * plane >= best) continue;
+          const Vec<3> q = closest_on_face(x, f);
+          const Vec<3> r = x - q;
+          const double d2 = dot(r, r);
+          if (d2 < best) {
+            best = d2;
+            face = f;
+            c = q;
+          }
+        }
+        continue;
+      }
+      const int a = node.first, b = node.second;
+      const double da = box_distance2(x, nodes_[a].lo, nodes_[a].hi), db = box_distance2(x, nodes_[b].lo, nodes_[b].hi);
+      // The nearer child on top (searched first).
+      if (da <= db) {
+        if (db < best) stack[top++] = {db, b};
+        if (da < best) stack[top++] = {da, a};
+      } else {
+        if (da < best) stack[top++] = {da, a};
+        if (db < best) stack[top++] = {db, b};
+      }
+    }
+  }
+
   double distance(const Vec<3>& x, Vec<3>* n) const override {
-    const Point p(x[0], x[1], x[2]);
-    const auto [cp, face] = tree_->closest_point_and_primitive(p);
-    const Vec<3> c{{cp.x(), cp.y(), cp.z()}};
+    std::size_t f;
+    Vec<3> c;
+    double d2;
+    closest(x, f, c, d2);
     const Vec<3> r = x - c;
-    const double d = norm(r);
-    const std::size_t f = face.idx();
+    const double d = std::sqrt(d2);
     int s = pseudonormal_side(x, f, c);
     if (s == 0) {
       // Fallback (x on or within rounding of the surface, or candidate
       // features that disagree): ray parity with exact predicates.
-      const CGAL::Bounded_side side = (*side_)(p);
+      fallbacks_.fetch_add(1, std::memory_order_relaxed);
+      const CGAL::Bounded_side side = (*side_)(Point(x[0], x[1], x[2]));
       if (side == CGAL::ON_BOUNDARY) {
         if (n) *n = normals_[f];
         return 0;
@@ -240,16 +319,23 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
   void distances(const Vec<3>& centre, double centre_distance, double radius, const Vec<3>* x, std::size_t count,
                  double* d) const override {
     const double reach = std::abs(centre_distance) + 2 * radius;
-    std::vector<Tree::Primitive_id> hit;
-    tree_->all_intersected_primitives(K::Iso_cuboid_3(centre[0] - reach, centre[1] - reach, centre[2] - reach,
-                                                      centre[0] + reach, centre[1] + reach, centre[2] + reach),
-                                      std::back_inserter(hit));
     std::vector<std::pair<double, std::size_t>> near;  // (distance to the centre, face)
-    near.reserve(hit.size());
-    for (auto h : hit) {
-      const std::size_t f = h.idx();
-      const double dc = norm(centre - closest_on_face(centre, f));
-      if (dc <= reach) near.emplace_back(dc, f);
+    int stack[128], top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int at = stack[--top];
+      const Node& node = nodes_[at];
+      if (box_distance2(centre, node.lo, node.hi) > reach * reach) continue;
+      if (node.count > 0) {
+        for (int i = node.first; i < node.first + node.count; ++i) {
+          const int f = leaf_faces_[i];
+          const double dc = norm(centre - closest_on_face(centre, f));
+          if (dc <= reach) near.emplace_back(dc, f);
+        }
+      } else {
+        stack[top++] = node.first;
+        stack[top++] = node.second;
+      }
     }
     std::sort(near.begin(), near.end());
     for (std::size_t i = 0; i < count; ++i) {
@@ -285,6 +371,8 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
     }
   }
 
+  std::size_t side_fallbacks() const override { return fallbacks_.load(std::memory_order_relaxed); }
+
   Vec<3> lower() const override { return lower_; }
   Vec<3> upper() const override { return upper_; }
   MassProperties mass_properties() const override { return mass_; }
@@ -307,8 +395,11 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
   Vec<3> lower_, upper_;
   double on_surface_, scale_;
   MassProperties mass_;
+  std::vector<Node> nodes_;
+  std::vector<int> leaf_faces_;  // faces in leaf order
   std::unique_ptr<Tree> tree_;
   std::unique_ptr<Side> side_;
+  mutable std::atomic<std::size_t> fallbacks_{0};
 };
 
 }  // namespace

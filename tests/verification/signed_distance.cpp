@@ -14,10 +14,12 @@
 #include <random>
 #include <vector>
 
+#include "ibdem/geometry/body_shape.hpp"
 #include "ibdem/geometry/distance_grid.hpp"
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/geometry/solid_shape.hpp"
 #include "ibdem/geometry/triangle_surface.hpp"
+#include "ibdem/scene/loader.hpp"
 #include "../src/geometry/local_distance.hpp"  // the grid build's batches (internal)
 
 using namespace ibdem;
@@ -317,8 +319,9 @@ TEST_CASE("The sign is right everywhere, including next to edges and vertices", 
         checked += 2;
       }
     }
-    std::printf("\n%s, N = 64: %zu points next to vertices, edges and faces, %zu with the wrong sign\n", t.name,
-                checked, wrong);
+    std::printf("\n%s, N = 64: %zu points next to vertices, edges and faces, %zu with the wrong sign "
+                "(%zu queries with the side by ray parity, the points on the surface among them)\n",
+                t.name, checked, wrong, dynamic_cast<const detail::BatchDistance&>(*mesh).side_fallbacks());
     CHECK(wrong == 0);
     // Random points farther from the analytic surface than the chord error
     // are on the same side of both.
@@ -530,8 +533,9 @@ TEST_CASE("The sign from pseudonormals: in and on the Voronoi regions of vertice
       return std::abs(m) < 1e-17 ? 0 : m > 0 ? 1 : -1;
     };
     const SignCount c = feature_signs(*mesh, s, expected, steps);
-    std::printf("\n%s, N = 64: %zu points in or on the Voronoi regions of the features, %zu with the wrong sign\n",
-                t.name, c.checked, c.wrong);
+    std::printf("\n%s, N = 64: %zu points in or on the Voronoi regions of the features, %zu with the wrong sign "
+                "(%zu sides by ray parity)\n",
+                t.name, c.checked, c.wrong, dynamic_cast<const detail::BatchDistance&>(*mesh).side_fallbacks());
     CHECK(c.checked > 10000);
     CHECK(c.wrong == 0);
   }
@@ -542,8 +546,9 @@ TEST_CASE("The sign from pseudonormals: in and on the Voronoi regions of vertice
   const auto mesh = make_mesh_shape(L, "L-prism");
   const SignCount c = feature_signs(*mesh, L, [&](const Vec<3>& x, int) { return l_prism_side(x, a, h); },
                                     {1e-4, 1e-7, 1e-10, 1e-13, 1e-16});
-  std::printf("L-prism (concave edge, saddle vertices): %zu points in or on the Voronoi regions, %zu wrong\n", c.checked,
-              c.wrong);
+  std::printf("L-prism (concave edge, saddle vertices): %zu points in or on the Voronoi regions, %zu wrong "
+              "(%zu sides by ray parity)\n",
+              c.checked, c.wrong, dynamic_cast<const detail::BatchDistance&>(*mesh).side_fallbacks());
   CHECK(c.checked > 500);
   CHECK(c.wrong == 0);
   std::mt19937_64 rng(37);
@@ -659,4 +664,80 @@ TEST_CASE("A cropped grid: interpolated inside the crop, exact outside it", "[gr
   }
   CHECK(inside > 500);
   CHECK(outside > 500);
+}
+
+TEST_CASE("Body shapes of the paper's scenes: the probes' band in 2-D, the crop of a fixed body", "[grid][crop][scene]") {
+  // body_shape.cpp: the static tube's grid covers its 0.8 mm annulus and
+  // residence probes (band = thickness + 4 h), so the annulus is answered
+  // by interpolation within the grid error of distance_grid.hpp; the
+  // pipe's grid is cropped to the 7.2 mm periodic domain of its 12 mm.
+  {
+    const Scene s = load_scene(std::string(IBDEM_SOURCE_DIR) + "/scenes/fluidized_tube_static.toml");
+    REQUIRE(s.bodies.size() == 1);
+    const double h = 5e-6, r = 2.5e-3, thickness = 0.8e-3, theta = 2 * kPi / 256;
+    const auto shape = make_body_shape(s, s.bodies[0], h);  // 0.1 r_min of the 100 um particles
+    const auto* grid = dynamic_cast<const DistanceGrid*>(shape.get());
+    REQUIRE(grid != nullptr);
+    const double band = grid->stats().band;
+    CHECK(band >= thickness + 4 * h);
+    const auto exact = make_stl_shape(s.bodies[0].surface, 1.0);
+    // Points on the probes' own lattice (thickness / 20) over the tube's box
+    // grown by the thickness, on z = 0, in the body frame.
+    const double kappa = 1 / (r - band - std::sqrt(2.0) * h);
+    const double bound = 2 * h * h * kappa / 8 + 2 * (h / 4) * theta + 6e-8 * band;
+    std::size_t in_annulus = 0, interpolated = 0, flips = 0;
+    double worst = 0;
+    for (double x = -r - thickness; x < r + thickness; x += thickness / 20)
+      for (double y = -r - thickness; y < r + thickness; y += thickness / 20) {
+        const Vec<3> p{{x, y, 0}};
+        const double de = exact->distance(p, nullptr), dg = shape->distance(p, nullptr);
+        double d;
+        const bool fast = grid->lookup(p, &d, nullptr) == DistanceGrid::Lookup::interpolated;
+        if (de >= -h && de <= thickness + h) {
+          ++in_annulus;
+          interpolated += fast;
+        }
+        worst = std::max(worst, std::abs(dg - de));
+        if ((dg >= 0 && dg <= thickness) != (de >= 0 && de <= thickness)) {
+          ++flips;
+          CHECK(std::min(std::abs(de), std::abs(de - thickness)) <= bound);  // only at the annulus' edges
+        }
+      }
+    std::printf("\n%s\n  annulus points %zu, by interpolation %zu; max |grid - exact| %.3e m (bound %.3e m); %zu "
+                "change side\n",
+                grid->describe().c_str(), in_annulus, interpolated, worst, bound, flips);
+    CHECK(interpolated == in_annulus);
+    CHECK(worst <= bound);
+  }
+  {
+    const Scene s = load_scene(std::string(IBDEM_SOURCE_DIR) + "/scenes/pneumatic_conveying_mu005.toml");
+    REQUIRE(s.bodies.size() == 1);
+    const BodySpec& b = s.bodies[0];
+    const double h = 5 * 6.5e-6;  // 3-D: 5 x 0.1 r_min
+    const auto shape = make_body_shape(s, b, 6.5e-6);
+    CHECK(shape->describe().find("cropped") != std::string::npos);
+    const auto exact = make_inverted(make_stl_shape(b.surface, 1.0));
+    // Inside the domain (body frame: x - 3.6 mm) near the wall: the grid's
+    // values (3-D bound with the 256-gon's kinks); beyond the crop (the
+    // domain grown by band + 2 h, and half a block): the exact answer.
+    const double R = 3e-3, band = 6 * h, theta = 2 * kPi / 256;
+    const double bound = 3 * h * h / (8 * (R - band - std::sqrt(3.0) * h)) + 3 * (h / 4) * theta + 6e-8 * band;
+    std::mt19937_64 rng(59);
+    std::uniform_real_distribution<double> ang(0, 2 * kPi), rad(R - 0.8 * band, R - 0.05 * band);
+    std::uniform_real_distribution<double> inside(s.lower[0] - b.position[0], s.upper[0] - b.position[0]);
+    std::uniform_real_distribution<double> beyond(s.upper[0] - b.position[0] + band + 2 * h + 3.5 * 7 * h, 5.5e-3);
+    double worst = 0;
+    std::size_t same = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const double a = ang(rng), q = rad(rng);
+      const Vec<3> x{{inside(rng), q * std::cos(a), q * std::sin(a)}};
+      worst = std::max(worst, std::abs(shape->distance(x, nullptr) - exact->distance(x, nullptr)));
+      const Vec<3> y{{(i % 2 ? 1 : -1) * beyond(rng), q * std::cos(a), q * std::sin(a)}};
+      same += shape->distance(y, nullptr) == exact->distance(y, nullptr);
+    }
+    std::printf("%s\n  in the domain: max |grid - exact| %.3e m (bound %.3e m); beyond the crop %zu of 2000 exact\n",
+                shape->describe().c_str(), worst, bound, same);
+    CHECK(worst <= bound);
+    CHECK(same == 2000);
+  }
 }

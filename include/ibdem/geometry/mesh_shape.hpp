@@ -3,16 +3,20 @@
 // distance (> 0 in the fluid, Eq. 25 convention of solid_shape.hpp).
 //
 // The unsigned distance is the distance to the closest point of the surface
-// (a CGAL AABB tree); the side comes from CGAL::Side_of_triangle_mesh (ray
-// parity with exact predicates, new rays where one grazes an edge or a
-// vertex), so the sign is right arbitrarily close to edges and vertices. The
-// normal is (x - closest) / |x - closest|, turned outward; on the surface
-// (closer than 1e-10 of the bounding-box diagonal) it is the normal of the
-// closest triangle.
+// (a bounding-box hierarchy of the faces); the side comes from the
+// angle-weighted pseudonormal of the feature (face, edge or vertex) holding
+// that point (Baerentzen & Aanaes, IEEE TVCG 11(3) 2005), and where that
+// cannot be told for sure (x within rounding of the surface, or of the
+// boundary between two features' Voronoi regions with different answers)
+// from CGAL::Side_of_triangle_mesh (ray parity with exact predicates), so
+// the sign is right arbitrarily close to edges and vertices. The normal is
+// (x - closest) / |x - closest|, turned outward; on the surface (closer than
+// 1e-10 of the bounding-box diagonal) it is the normal of the closest
+// triangle.
 //
-// Thread safety: the tree and its distance accelerator are built in the
-// constructor, so distance() only reads shared data (CGAL builds them lazily
-// otherwise, behind a mutex); concurrent calls from OpenMP threads are safe.
+// Thread safety: the hierarchy, the pseudonormals and CGAL's tree for the
+// fallback are built in the constructor, so distance() only reads shared
+// data; concurrent calls from OpenMP threads are safe.
 #include <memory>
 #include <string>
 
