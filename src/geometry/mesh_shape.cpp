@@ -54,6 +54,7 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
       const double l = norm(n);
       normals_.push_back(l > 0 ? n * (1 / l) : Vec<3>{{0, 0, 1}});
     }
+    if (s.triangles.empty()) throw std::invalid_argument("make_mesh_shape: no triangles");
     for (auto h : mesh_.halfedges())
       if (mesh_.is_border(h)) throw std::invalid_argument("make_mesh_shape: the surface is not closed");
     surface_bounds(s, lower_, upper_);
