@@ -22,20 +22,30 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
     // distance cache for the per-step particle queries (the exact shape
     // answers outside it). 2-D: 40 nodes either side at `spacing`, or the
-    // thickest annulus/residence probe of the body plus 4 nodes if wider, so
-    // that the probes' queries are interpolated too; 3-D, where nodes cost a
-    // cube: 5 x coarser (half the smallest radius: the error ~ 3 h^2
-    // curvature / 8 is 0.06 % of r at the paper's pipe) and 6 nodes either
-    // side (3 r: the contact band is r + skin = 1.3 r).
+    // thickest annulus/residence probe of the body plus 4 nodes if wider and
+    // the grid stays small, so that the probes' queries are interpolated
+    // too; 3-D, where nodes cost a cube: 5 x coarser (half the smallest
+    // radius: the error ~ 3 h^2 curvature / 8 is 0.06 % of r at the paper's
+    // pipe) and 6 nodes either side (3 r: the contact band is r + skin =
+    // 1.3 r).
     const double scale = stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units");
     std::shared_ptr<const SolidShape> exact = make_stl_shape(b.surface, scale);
     const int D = s.dimensions;
     const double h = D == 2 ? spacing : 5 * spacing;
     double band = D == 2 ? 40 * h : 6 * h;
-    if (D == 2)
+    if (D == 2) {
+      double probe = 0;
       for (const ProbeSpec& p : s.probes)
         if ((p.type == "annulus_void_fraction" || p.type == "residence_index") && p.body == b.name)
-          band = std::max(band, p.thickness + 4 * h);
+          probe = std::max(probe, p.thickness + 4 * h);
+      // Affordable if every node of the grown box, as floats, fits in
+      // kProbeBandBytes (an upper bound on the sampled blocks; the static
+      // tube: 7 MB for 5.6 MB sampled).
+      constexpr double kProbeBandBytes = 64.0 * 1048576;
+      const Vec<3> lo = exact->lower(), hi = exact->upper();
+      const double nodes = (hi[0] - lo[0] + 2 * (probe + 2 * h)) * (hi[1] - lo[1] + 2 * (probe + 2 * h)) / (h * h);
+      if (probe > band && 4 * nodes <= kProbeBandBytes) band = probe;
+    }
     // A fixed body (no rotation, its frame the world's shifted by its
     // position) is only queried inside the domain: along a periodic axis the
     // nearest image of a bounded body lies within half the period of it,

@@ -171,8 +171,9 @@ class MeshShape final : public SolidShape, public detail::BatchDistance {
   }
 
   // Bounding-box hierarchy of the faces for the closest-point search
-  // (replaces CGAL's AABB tree search and its kd-tree of start points: the
-  // same answer, 2-3 x faster): median split of the centroids along the
+  // (instead of CGAL's AABB tree search and its kd-tree of start points:
+  // the same answers to rounding, 5 x faster on the tube and the pipe,
+  // docs/geometry.md): median split of the centroids along the
   // longest axis, leaves of up to kLeaf faces.
   static constexpr int kLeaf = 4;
   struct Node {
