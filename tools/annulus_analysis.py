@@ -55,6 +55,23 @@ def period(t, x, lo=0.010, hi=0.200):
     return first, lag_best, best
 
 
+def peaks(t, x, window=0.010, rise=0.04):
+    """Times of the local maxima that are the largest within +-window s and
+    stand at least `rise` above the lowest value since the previous peak
+    (air films reaching the annulus)."""
+    n = len(x)
+    dt = (t[-1] - t[0]) / (n - 1)
+    w = max(1, int(round(window / dt)))
+    out, low = [], x[0]
+    for i in range(n):
+        low = min(low, x[i])
+        seg = x[max(0, i - w):i + w + 1]
+        if x[i] == max(seg) and x[i] - low >= rise and 0 < i < n - 1:
+            out.append(t[i])
+            low = x[i]
+    return out
+
+
 def fourier(t, x, f):
     m = statistics.mean(x)
     z = sum((v - m) * cmath.exp(-2j * math.pi * f * s) for s, v in zip(t, x)) * 2 / len(x)
@@ -82,6 +99,14 @@ def main():
             print("  %-6s mean %.4f  min %.4f  max %.4f  autocorrelation: first peak > 0.1 at %s, highest %s (%.2f)" % (
                 h, statistics.mean(x[h]), min(x[h]), max(x[h]), ms(p[0]), ms(p[1]), p[2]) if p else
                   "  %-6s mean %.4f" % (h, statistics.mean(x[h])))
+        for h in halves:
+            pk = peaks(t, x[h])
+            gaps = [b - a for a, b in zip(pk, pk[1:])]
+            if gaps:
+                print("  %-6s %d peaks rising >= 0.04: interval median %.1f ms (quartiles %.1f-%.1f ms)" % (
+                    h, len(pk), 1e3 * statistics.median(gaps),
+                    1e3 * statistics.quantiles(gaps, n=4)[0] if len(gaps) > 1 else 1e3 * gaps[0],
+                    1e3 * statistics.quantiles(gaps, n=4)[2] if len(gaps) > 1 else 1e3 * gaps[0]))
         second_more = sum(1 for u, v in zip(x[halves[0]], x[halves[1]]) if v > u) / len(t)
         print("  %s more void than %s in %.1f %% of the samples" % (halves[1], halves[0], 100 * second_more))
         if a.frequency > 0:
