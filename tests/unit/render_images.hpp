@@ -3,10 +3,6 @@
 // reading PNGs back, and counting pixels by colour class.
 #include <sys/wait.h>
 
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "png_image.hpp"
 
 namespace render_test {
 
@@ -48,29 +46,9 @@ inline fs::path tiny_run_in(const fs::path& root) {
   return dir;
 }
 
-struct Pixels {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;  // 3 bytes per pixel, rows from the bottom (VTK's order)
-  const unsigned char* at(int x, int y) const { return &rgb[3 * (static_cast<std::size_t>(y) * width + x)]; }
-};
+using Pixels = ibdem::test::PngImage;  // rows from the bottom (VTK's order)
 
-inline Pixels read_png(const fs::path& p) {
-  vtkNew<vtkPNGReader> r;
-  r->SetFileName(p.c_str());
-  r->Update();
-  vtkImageData* img = r->GetOutput();
-  Pixels px;
-  int dims[3];
-  img->GetDimensions(dims);
-  px.width = dims[0];
-  px.height = dims[1];
-  const int nc = img->GetNumberOfScalarComponents();
-  const auto* data = static_cast<const unsigned char*>(img->GetScalarPointer());
-  if (!data) return px;
-  for (long i = 0; i < static_cast<long>(px.width) * px.height; ++i)
-    for (int c = 0; c < 3; ++c) px.rgb.push_back(data[i * nc + std::min(c, nc - 1)]);
-  return px;
-}
+inline Pixels read_png(const fs::path& p) { return ibdem::test::read_png_image(p.string()); }
 
 // Pixels in [x0, x1) x [y0, y1) (fractions of the size, y from the bottom) for which `pick` holds.
 inline std::size_t count(const Pixels& px, const std::function<bool(int, int, int)>& pick, double x0 = 0,
