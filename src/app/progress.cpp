@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -29,8 +30,9 @@ void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool f
   last_ = now;
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
-  const double eta = frac > 0 ? wall * (1 - frac) / frac : NAN;
-  const double rate = wall > 0 ? static_cast<double>(steps) * particles / wall : 0;
+  const double done = t - t0_;  // simulated in this run (since a resume)
+  const double eta = done > 0 ? wall * std::max(0.0, end_ - t) / done : NAN;
+  const double rate = wall > 0 ? static_cast<double>(steps - steps0_) * particles / wall : 0;
   if (tty_) {
     const int width = 30, fill = static_cast<int>(frac * width);
     std::string bar(fill, '#');

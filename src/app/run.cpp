@@ -210,6 +210,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const auto loop0 = Clock::now();
   std::uint64_t step = sim.steps();
   const std::uint64_t step0 = step;
+  progress.start_at(static_cast<double>(step0) * dt, step0);
   res.status = "completed";
   try {
     while (step < n_steps) {

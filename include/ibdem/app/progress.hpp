@@ -10,6 +10,11 @@ namespace ibdem {
 class Progress {
  public:
   Progress(double end_time, bool quiet);
+  // A resumed run: rate and ETA count from here, not from t = 0.
+  void start_at(double t, std::uint64_t steps) {
+    t0_ = t;
+    steps0_ = steps;
+  }
   // Cheap to call every step: it only looks at the clock every 1024 calls.
   void update(double t, std::uint64_t steps, std::size_t particles) {
     if ((++calls_ & 1023u) == 0) draw(t, steps, particles, false);
@@ -21,6 +26,8 @@ class Progress {
   double end_;
   bool tty_;
   std::uint32_t calls_ = 0;
+  double t0_ = 0;
+  std::uint64_t steps0_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
 };
 
