@@ -47,4 +47,18 @@ void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool f
   std::fflush(stdout);
 }
 
+std::function<void(double, double)> settle_progress(double max_time, double rest_speed) {
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  return [=](double t, double rms) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last).count() < 5.0) return;
+    last = now;
+    std::printf("settling: t = %.4g s (at most %.4g s)  rms speed %.3g m/s (at rest below %.3g)  wall %s\n", t,
+                max_time, rms, rest_speed,
+                format_duration(std::chrono::duration<double>(now - start).count()).c_str());
+    std::fflush(stdout);
+  };
+}
+
 }  // namespace ibdem

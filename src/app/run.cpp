@@ -84,7 +84,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     check_same_scene(s, *resume);
   }
 
-  Simulation<D> sim(s, threads, resume.get());
+  Simulation<D> sim(s, threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed));
   DemSolver<D>& dem = sim.dem();
   const double dt = sim.dem_time_step();
   std::vector<std::string> warnings;

@@ -22,7 +22,7 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
 }
 
 template <int D>
-Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume)
+Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume, SettleReport settle_report)
     : s_(s), rng_(s.seed), threads_(threads) {
   for (int a = 0; a < D; ++a) {
     frame_.periodic[a] = s.periodic[a];
@@ -88,7 +88,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   } else {
     relax_overlaps();
     bool any_settle = std::any_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.settle; });
-    if (any_settle) settle();
+    if (any_settle) settle(settle_report);
     assign_bands();
   }
   if (s.gas) make_gas(resume);
@@ -283,7 +283,7 @@ int Simulation<D>::advance() {
 }
 
 template <int D>
-void Simulation<D>::settle() {
+void Simulation<D>::settle(const SettleReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
   const int vert = s_.vertical_axis();
   const double g = std::abs(s_.gravity[vert]);
@@ -305,10 +305,12 @@ void Simulation<D>::settle() {
   while (n < max_steps) {
     dem_->step();
     ++n;
-    if (n % check_every == 0 && n * dt_ >= t_min) {
+    if (n % check_every == 0) {
       double v2 = 0;
       for (const auto& v : p.v) v2 += dot(v, v);
-      if (std::sqrt(v2 / p.size()) < s_.dem.settle_speed) {
+      const double rms = std::sqrt(v2 / p.size());
+      if (report) report(n * dt_, rms);
+      if (n * dt_ >= t_min && rms < s_.dem.settle_speed) {
         setup_.settled = true;
         break;
       }

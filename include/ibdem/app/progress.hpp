@@ -3,6 +3,7 @@
 // otherwise (or with --quiet).
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace ibdem {
@@ -32,5 +33,9 @@ class Progress {
 };
 
 std::string format_duration(double seconds);
+
+// Settling before t = 0 cannot be checkpointed and can take long: a line
+// every 5 s of wall time with its simulated time and rms particle speed.
+std::function<void(double t, double rms_speed)> settle_progress(double max_time, double rest_speed);
 
 }  // namespace ibdem

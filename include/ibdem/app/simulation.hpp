@@ -3,6 +3,7 @@
 // by step: particles (step 1, Eqs. 1-2), void fractions (step 3), the gas
 // (steps 4-9) with its drag on the particles; the bodies (step 2) plug in
 // beside them.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -44,14 +45,17 @@ class Simulation {
  public:
   // With `resume`, the state comes from a checkpoint instead of insertion
   // and settling (its scene must be this scene: run.cpp checks).
-  Simulation(const Scene& s, int threads, const StateReader* resume = nullptr);
+  // `settle_report` (if set) is told the settling's simulated time and rms
+  // particle speed every 1e-4 s of it (run.cpp prints a line now and then).
+  using SettleReport = std::function<void(double t, double rms_speed)>;
+  Simulation(const Scene& s, int threads, const StateReader* resume = nullptr, SettleReport settle_report = {});
 
   // The whole state (checkpoint.h5): clock, random state, particles and
   // contacts, bodies, gas; continuing from it is bit-identical.
   void save_state(StateWriter& w) const;
 
   // Pluviates the particles under gravity, gas off, until at rest.
-  void settle();
+  void settle(const SettleReport& report = {});
   // Pushes apart particles created overlapping by more than 0.1 % of the
   // smaller radius: DEM steps with every speed capped so that no particle
   // moves more than 1e-3 of the smallest radius per step (no explosion of the
