@@ -207,6 +207,11 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     ckpt_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   };
 
+  // Settling (or relaxing overlaps) cannot be interrupted and resumed, and
+  // can take long: its result is kept at once, as a checkpoint at t = 0.
+  const bool had_setup = sim.setup().settle_steps > 0 || sim.setup().relax_steps > 0;
+  if (!resume && ckpt_interval > 0 && had_setup) write_checkpoint(0.0);
+
   const auto loop0 = Clock::now();
   std::uint64_t step = sim.steps();
   const std::uint64_t step0 = step;

@@ -210,3 +210,38 @@ TEST_CASE("a checkpoint write that does not finish leaves the last good one", "[
   std::vector<std::int64_t> ints;
   CHECK_THROWS_AS(r.array("missing", ints), ibdem::InputError);
 }
+
+TEST_CASE("settling is kept at once: killed after it, --resume ends as the uninterrupted run", "[restart]") {
+  // With checkpoints 1 s apart the only one before the kill is the t = 0
+  // checkpoint written after settling; SIGKILL gives the run no chance to
+  // write another.
+  const std::string every = " --set output.checkpoint_interval=1";
+  const std::string full = fresh_dir("settle_full"), cut = fresh_dir("settle_cut");
+  REQUIRE(run(kScene2, full, "--threads 1" + every).code == 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(99);
+    execl(IBDEM_BINARY, IBDEM_BINARY, "run", kScene2.c_str(), "--out", cut.c_str(), "--quiet", "--threads", "1",
+          "--set", "output.checkpoint_interval=1", "--end-time", "0.05", static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(fs::path(cut) / "checkpoint.h5") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  REQUIRE(WIFSIGNALED(st));
+  const CheckpointReader at_kill(cut + "/checkpoint.h5");
+  CHECK(at_kill.scalar("run/time") == 0.0);
+  std::vector<double> setup;
+  at_kill.array("run/setup", setup, 3);
+  CHECK(setup[0] > 0);  // settle steps: the checkpoint holds the settled bed
+  const auto res = run_ibdem("run --resume " + cut + " --quiet --threads 1 --end-time 4e-3" + every);
+  INFO(res.out);
+  REQUIRE(res.code == 0);
+  CHECK(report(cut).find("\"resumed_from\": 0") != std::string::npos);
+  CHECK(differing_entries(full + "/checkpoint.h5", cut + "/checkpoint.h5").empty());
+  require_same_outputs(full, cut);
+}
