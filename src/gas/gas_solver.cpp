@@ -283,21 +283,28 @@ void GasSolver<D>::update_drive() {
   // The uniform pressure gradient that brings the mean mass flux along the
   // drive axis to rho_0 U in this step (the flux a momentum update without
   // it would give, minus the target, over what a unit gradient removes).
+  // With immersed bodies the mean is over the gas side, each face weighted
+  // by 1 - alpha (Eq. 21: the body's part of a face carries its own
+  // velocity, not the gas's): U is the superficial velocity in a pipe, not
+  // over the whole box around it.
   const int a = s_.drive_axis;
+  const bool ibm = !alpha_[0].empty();
   const double dt = s_.dt, ha = g_.h[a];
   const std::ptrdiff_t sa = g_.stride[a];
-  double free_flux = 0, per_gradient = 0;
+  double free_flux = 0, per_gradient = 0, open = 0;
   for (std::size_t f : solved_[a]) {
     const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
     const double rf = 0.5 * (rho_[f - sa] + rho_[f]);
     const double d = 1 / (1 + dt * B_[a][f] / (ef * rf));
     const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + ef * rf * s_.gravity[a]) -
                         dt * ef * (p_[f] - p_[f - sa]) / ha;
-    free_flux += d * base;
-    per_gradient += d * dt * ef;
+    const double w = ibm ? 1 - alpha_[a][f] : 1.0;
+    free_flux += w * d * base;
+    per_gradient += w * d * dt * ef;
+    open += w;
   }
-  const double target = rho0_ * s_.drive_velocity * static_cast<double>(solved_[a].size());
-  drive_dpdx_ = (free_flux - target) / per_gradient;
+  const double target = rho0_ * s_.drive_velocity * open;
+  drive_dpdx_ = open > 0 ? (free_flux - target) / per_gradient : 0.0;
 }
 
 template <int D>

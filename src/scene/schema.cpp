@@ -151,7 +151,8 @@ std::vector<TableSpec> build() {
   }});
   s.push_back({"gas.drive", "A periodic flow held at a given mass flow rate.", {
       {"axis", T::String, "-", "", any, {"x", "y", "z"}, "periodic axis of the flow"},
-      {"superficial_velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density"},
+      {"superficial_velocity", T::Number, "m/s", "", any, {},
+       "superficial velocity at the initial density, over the gas side of the section (outside immersed bodies)"},
   }});
 
   s.push_back({"bodies[]", "A large solid object (LSO) of the immersed boundary method.", {
