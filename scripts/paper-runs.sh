@@ -8,7 +8,9 @@
 #
 # A scene whose folder holds a checkpoint is continued with --resume, so the
 # script can be stopped (Ctrl-C, SIGTERM: the run writes its checkpoint) and
-# started again any number of times; a completed run is left as it is. After
+# started again any number of times; a completed run is left as it is. A
+# scene with no checkpoint in its folder but a saved state in
+# run-state/<scene>.tar.xz (scripts/run-state.sh) is restored and continued. After
 # each run its frames are rendered and its probes plotted. Needs a build
 # (scripts/main-job.sh or cmake --build build).
 set -uo pipefail
@@ -30,6 +32,9 @@ for name in "${scenes[@]}"; do
     continue
   fi
   resume=()
+  if [ ! -f "$dir/checkpoint.h5" ] && [ -f "run-state/$name.tar.xz" ]; then
+    IBDEM_RUNS=$OUT bash scripts/run-state.sh restore "$name" || exit 2
+  fi
   [ -f "$dir/checkpoint.h5" ] && resume=(--resume)
   echo "paper-runs: $name -> $dir ${resume[*]}"
   "$IBDEM" run "$scene" --out "$dir" --threads "$THREADS" --quiet "${resume[@]}"

@@ -77,6 +77,13 @@ void write_movies(const std::vector<RenderedFrame>& done, int fps, const fs::pat
   if (log) *log << "ibdem: movie " << mp4.string() << " (H.264, ffmpeg " << ffmpeg << ")\n";
 }
 
+// Whether every file a frame lists is in the run folder.
+bool frame_files_present(const std::string& dir, const SeriesFrame& f) {
+  for (const std::string* part : {&f.particles, &f.gas, &f.bodies})
+    if (!part->empty() && !fs::is_regular_file(fs::path(dir) / *part)) return false;
+  return true;
+}
+
 }  // namespace
 
 std::string frame_png_name(std::size_t index) {
@@ -95,7 +102,21 @@ std::vector<RenderedFrame> render_run(const RenderOptions& o, std::ostream* log)
   const FrameStyle style = frame_style(o.dir, o.style);
   std::vector<std::size_t> todo;
   if (o.all) {
-    for (std::size_t i = 0; i < frames.size(); ++i) todo.push_back(i);
+    // A run continued on another machine from a saved state
+    // (scripts/run-state.sh) lists frames whose files stayed behind: --all
+    // renders those that are here and says how many are not.
+    std::size_t absent = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (frame_files_present(o.dir, frames[i])) todo.push_back(i);
+      else ++absent;
+    }
+    if (todo.empty())
+      throw InputError("render: " + o.dir + ": none of the " + std::to_string(frames.size()) +
+                       " frames listed in series.pvd is in frames/");
+    if (absent && log)
+      *log << "ibdem: render: " << absent << " of " << frames.size()
+           << " frames listed in series.pvd are not in frames/ (written on another machine?); rendering the other "
+           << todo.size() << "\n";
   } else if (o.frame) {
     if (*o.frame >= frames.size())
       throw InputError("render: --frame " + std::to_string(*o.frame) + ": the run has frames 0 to " +

@@ -58,6 +58,31 @@ TEST_CASE("render --all writes one PNG per frame", "[unit][render]") {
     CHECK(fs::exists(dir / "renders" / f));
 }
 
+TEST_CASE("render --all skips frames whose files are not in the folder (a run continued from a saved state)",
+          "[unit][render]") {
+  const fs::path& dir = tiny_run();
+  fs::remove_all("render_test/partial");
+  fs::copy(dir, "render_test/partial", fs::copy_options::recursive);
+  fs::remove_all("render_test/partial/renders");
+  for (const char* f : {"particles_000000.vtu", "particles_000001.vtu", "gas_000001.vti"})
+    REQUIRE(fs::remove(fs::path("render_test/partial/frames") / f));
+  REQUIRE(run("render render_test/partial --all --width 200 --height 120", "render_test/partial_log.txt") == 0);
+  const std::string log = slurp("render_test/partial_log.txt");
+  INFO(log);
+  CHECK(log.find("2 of 3 frames listed in series.pvd are not in frames/") != std::string::npos);
+  CHECK(fs::exists("render_test/partial/renders/frame_000002.png"));
+  CHECK_FALSE(fs::exists("render_test/partial/renders/frame_000000.png"));
+  CHECK_FALSE(fs::exists("render_test/partial/renders/frame_000001.png"));
+  // One chosen frame that is not there is an error naming the file.
+  CHECK(run("render render_test/partial --frame 1", "render_test/partial_log.txt") == 2);
+  CHECK(slurp("render_test/partial_log.txt").find("particles_000001.vtu: listed in series.pvd but missing") !=
+        std::string::npos);
+  // None there: exit 2.
+  fs::remove("render_test/partial/frames/particles_000002.vtu");
+  CHECK(run("render render_test/partial --all", "render_test/partial_log.txt") == 2);
+  CHECK(slurp("render_test/partial_log.txt").find("none of the 3 frames") != std::string::npos);
+}
+
 TEST_CASE("render: bad input exits 2 with a message", "[unit][render]") {
   const fs::path& dir = tiny_run();
   fs::create_directories("render_test/empty");
