@@ -134,7 +134,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     for (std::size_t k = 0; k < probes.size(); ++k) {
       const double iv = probes[k]->spec().interval;
       if (force || iv == 0 || t >= next_sample[k] - half_step) {
-        probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame()});
+        probes[k]->sample(t, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame(), half_step});
         next_sample[k] += iv;
         while (iv > 0 && next_sample[k] <= t) next_sample[k] += iv;
       }
@@ -262,7 +262,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     }
   }
   for (auto& p : probes) {
-    p->finish(sim_time, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame()});
+    p->finish(sim_time, ProbeInput<D>{dem.particles(), gas, &sim.bodies(), &sim.frame(), half_step});
     p->flush();
   }
   if (res.status == "interrupted")

@@ -122,8 +122,8 @@ class RelativeHeightProbe final : public Probe<D> {
 };
 
 // velocity_histogram: number fraction of particles against their
-// time-averaged velocity (a component, or the speed |v|) from `from` on
-// (the paper's Fig. 14).
+// time-averaged velocity (a component, or the speed |v|) over the samples
+// from `from` to `to` (the paper's Fig. 14); written when the run ends.
 template <int D>
 class VelocityHistogramProbe final : public Probe<D> {
  public:
@@ -131,7 +131,7 @@ class VelocityHistogramProbe final : public Probe<D> {
   void open(const std::string& dir) override { path_ = dir + "/" + this->spec_.name + ".csv"; }
   void sample(double t, const ProbeInput<D>& in) override {
     const Particles<D>& p = in.particles;
-    if (t < this->spec_.from - 1e-15) return;
+    if (t < this->spec_.from - in.time_tolerance || t > this->spec_.to + in.time_tolerance) return;
     if (sum_.empty()) sum_.assign(p.size(), 0.0);
     const std::string& c = this->spec_.component;
     const int axis = c == "x" ? 0 : c == "y" ? 1 : c == "z" ? 2 : -1;

@@ -484,6 +484,8 @@ class Loader {
         p.bin_width = r.number("bin_width");
         p.from = r.number("from");
         if (p.from < 0 || p.from >= s.end_time) r.fail("from", "must be in [0, end_time)");
+        p.to = r.number_opt("to").value_or(s.end_time);
+        if (p.to <= p.from) r.fail("to", "must be later than from");
       } else if (p.type == "pressure_drop") {
         p.axis = axis_index(r.string("axis"));
         p.from = r.number("from");

@@ -193,7 +193,7 @@ std::vector<TableSpec> build() {
       {"component", T::String, "-", "\"magnitude\"", any, {"x", "y", "z", "magnitude"}, "velocity component", "", {"velocity_histogram"}},
       {"bin_width", T::Number, "m/s", "", positive, {}, "bin width", "", {"velocity_histogram"}},
       {"from", T::Number, "s|m", "", any, {}, "velocity_histogram: start of the time average (s); pressure_drop: first plane (m)", "", {"velocity_histogram", "pressure_drop"}},
-      {"to", T::Number, "m", "", any, {}, "second plane", "", {"pressure_drop"}},
+      {"to", T::Number, "s|m", "none", any, {}, "velocity_histogram: end of the time average (s; default: end_time); pressure_drop: second plane (m; required)", "", {"velocity_histogram", "pressure_drop"}},
       {"axis", T::String, "-", "", any, {"x", "y", "z"}, "axis of the planes", "", {"pressure_drop"}},
       {"body", T::String, "-", "", any, {}, "body name", "", {"body", "annulus_void_fraction", "residence_index"}},
       {"thickness", T::Number, "m", "", positive, {}, "annulus thickness", "", {"annulus_void_fraction", "residence_index"}},

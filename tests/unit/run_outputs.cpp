@@ -443,3 +443,93 @@ interval = 1e-4
   // The container holds the particles: none left it.
   CHECK(r.find("\"status\": \"completed\"") != std::string::npos);
 }
+
+// velocity_histogram's window [from, to]: particles falling freely in vacuum
+// (no contact in 2 ms) have v_y = -g t, so each one's time average over the
+// window is -g (from + to) / 2, exactly for evenly spaced samples. The
+// samples fall on DEM steps, so their mean time may differ from the
+// window's centre by up to one step: tolerance g * dt. Without `to` the
+// window ends at end_time.
+TEST_CASE("velocity_histogram averages over [from, to]", "[unit][run][probes]") {
+  fs::create_directories("run_outputs");
+  std::ofstream("run_outputs/fall.toml") << R"([scene]
+name = "fall"
+dimensions = 2
+end_time = 2e-3
+seed = 5
+
+[domain]
+lower = [0.0, 0.0]
+upper = [0.02, 0.02]
+gravity = [0.0, -9.81]
+wall_material = "glass"
+
+[materials.glass]
+density = 2500.0
+youngs_modulus = 8.7e9
+poisson_ratio = 0.3
+
+[[contacts]]
+pair = ["glass", "glass"]
+friction = 0.3
+damping = 0.05
+
+[[particles]]
+material = "glass"
+count = 5
+diameter = 100e-6
+insert = { lower = [0.002, 0.012], upper = [0.018, 0.018] }
+settle = false
+
+[output]
+interval = 0.0
+checkpoint_interval = 0.0
+
+[[probes]]
+name = "window"
+type = "velocity_histogram"
+component = "y"
+bin_width = 1e-3
+from = 0.5e-3
+to = 1.5e-3
+interval = 1e-4
+
+[[probes]]
+name = "to_the_end"
+type = "velocity_histogram"
+component = "y"
+bin_width = 1e-3
+from = 0.5e-3
+interval = 1e-4
+)";
+  const std::string cmd = std::string(IBDEM_BINARY) +
+                          " run run_outputs/fall.toml --out run_outputs/fall --quiet > run_outputs/fall_log.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string r = slurp("run_outputs/fall/report.json");
+  auto after = [&](const std::string& probe, const std::string& key) {
+    const auto at = r.find("\"" + probe + "\": {");
+    REQUIRE(at != std::string::npos);
+    const auto k = r.find("\"" + key + "\": ", at);
+    REQUIRE(k != std::string::npos);
+    return std::strtod(r.c_str() + k + key.size() + 4, nullptr);
+  };
+  const double g = 9.81;
+  const auto k = r.find("\"dem_time_step\": ");
+  REQUIRE(k != std::string::npos);
+  const double step = std::strtod(r.c_str() + k + 17, nullptr);
+  REQUIRE(step > 0);
+  CHECK(after("window", "mean") == Approx(-g * 1.0e-3).margin(g * step));
+  CHECK(after("window", "samples") == 11);  // 0.5, 0.6, ..., 1.5 ms
+  CHECK(after("to_the_end", "mean") == Approx(-g * 1.25e-3).margin(g * step));
+  CHECK(after("to_the_end", "samples") == 16);  // 0.5 ... 2.0 ms
+  // `to` not later than `from`: exit 2 naming the key.
+  std::string bad = slurp("run_outputs/fall.toml");
+  bad.replace(bad.find("to = 1.5e-3"), 11, "to = 0.4e-3");
+  std::ofstream("run_outputs/fall_bad.toml") << bad;
+  const std::string cmd2 = std::string(IBDEM_BINARY) + " check run_outputs/fall_bad.toml > run_outputs/fall_bad.txt 2>&1";
+  CHECK(WEXITSTATUS(std::system(cmd2.c_str())) == 2);
+  const std::string msg = slurp("run_outputs/fall_bad.txt");
+  INFO(msg);
+  CHECK(msg.find("to") != std::string::npos);
+  CHECK(msg.find("must be later than from") != std::string::npos);
+}

@@ -51,6 +51,7 @@ struct ProbeInput {
   const GasSolver<D>* gas = nullptr;  // null in vacuum
   const std::vector<RigidBody<D>>* bodies = nullptr;  // null without bodies
   const PeriodicFrame<D>* frame = nullptr;
+  double time_tolerance = 0;  // s: samples fall on the step nearest their time, within this
 };
 
 template <int D>
