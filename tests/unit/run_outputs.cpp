@@ -506,17 +506,15 @@ interval = 1e-4
                           " run run_outputs/fall.toml --out run_outputs/fall --quiet > run_outputs/fall_log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/fall/report.json");
-  auto after = [&](const std::string& probe, const std::string& key) {
-    const auto at = r.find("\"" + probe + "\": {");
+  // The first "key": value after `within` ("" = from the start).
+  auto after = [&](const std::string& within, const std::string& key) {
+    const auto at = within.empty() ? 0 : r.find("\"" + within + "\": {");
     REQUIRE(at != std::string::npos);
     const auto k = r.find("\"" + key + "\": ", at);
     REQUIRE(k != std::string::npos);
     return std::strtod(r.c_str() + k + key.size() + 4, nullptr);
   };
-  const double g = 9.81;
-  const auto k = r.find("\"dem_time_step\": ");
-  REQUIRE(k != std::string::npos);
-  const double step = std::strtod(r.c_str() + k + 17, nullptr);
+  const double g = 9.81, step = after("", "dem_time_step");
   REQUIRE(step > 0);
   CHECK(after("window", "mean") == Approx(-g * 1.0e-3).margin(g * step));
   CHECK(after("window", "samples") == 11);  // 0.5, 0.6, ..., 1.5 ms
