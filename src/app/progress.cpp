@@ -19,14 +19,14 @@ std::string format_duration(double s) {
   return buf;
 }
 
-Progress::Progress(double end_time, bool quiet)
-    : end_(end_time), tty_(!quiet && isatty(STDOUT_FILENO)),
+Progress::Progress(double end_time, bool quiet, std::FILE* out, double line_seconds)
+    : end_(end_time), out_(out), tty_(!quiet && isatty(fileno(out))), line_seconds_(line_seconds),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool final) {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
-  if (!final && since < (tty_ ? 0.25 : 5.0)) return;
+  if (!final && since < (tty_ ? 0.25 : line_seconds_)) return;
   last_ = now;
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
@@ -37,14 +37,14 @@ void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool f
     const int width = 30, fill = static_cast<int>(frac * width);
     std::string bar(fill, '#');
     bar.resize(width, '.');
-    std::printf("\r[%s] %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s ", bar.c_str(),
+    std::fprintf(out_, "\r[%s] %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s ", bar.c_str(),
                 100 * frac, t, end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
-    if (final) std::printf("\n");
+    if (final) std::fputc('\n', out_);
   } else {
-    std::printf("progress: %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s\n", 100 * frac, t,
+    std::fprintf(out_, "progress: %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s\n", 100 * frac, t,
                 end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
   }
-  std::fflush(stdout);
+  std::fflush(out_);
 }
 
 std::function<void(double, double)> settle_progress(double max_time, double rest_speed) {

@@ -3,6 +3,7 @@
 // otherwise (or with --quiet).
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -10,23 +11,32 @@ namespace ibdem {
 
 class Progress {
  public:
-  Progress(double end_time, bool quiet);
+  // out: where the lines go; line_seconds: wall time between lines when
+  // out is not a terminal (a terminal's bar is redrawn every 0.25 s).
+  explicit Progress(double end_time, bool quiet, std::FILE* out = stdout, double line_seconds = 5.0);
   // A resumed run: rate and ETA count from here, not from t = 0.
   void start_at(double t, std::uint64_t steps) {
     t0_ = t;
-    steps0_ = steps;
+    steps0_ = checked_ = steps;
   }
-  // Cheap to call every step: it only looks at the clock every 1024 calls.
+  // Cheap to call every step: it looks at the clock once 1024 DEM steps
+  // have passed since the last look. Counted in steps, not calls: one call
+  // of a coupled scene is a whole gas step (~1,500 DEM steps in the
+  // vibrated beds), and a count of calls gave one line per ~7 min there.
   void update(double t, std::uint64_t steps, std::size_t particles) {
-    if ((++calls_ & 1023u) == 0) draw(t, steps, particles, false);
+    if (steps - checked_ < 1024) return;
+    checked_ = steps;
+    draw(t, steps, particles, false);
   }
   void done(double t, std::uint64_t steps, std::size_t particles) { draw(t, steps, particles, true); }
 
  private:
   void draw(double t, std::uint64_t steps, std::size_t particles, bool final);
   double end_;
+  std::FILE* out_;
   bool tty_;
-  std::uint32_t calls_ = 0;
+  double line_seconds_;
+  std::uint64_t checked_ = 0;
   double t0_ = 0;
   std::uint64_t steps0_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
