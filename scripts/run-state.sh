@@ -7,7 +7,9 @@
 #
 # The archive holds what `ibdem run --resume` needs and what the analyses
 # read: checkpoint.h5, probes/*.csv, gas_steps.csv, series.pvd,
-# scene.resolved.toml and report.json. Frames are left out (they are large;
+# scene.resolved.toml, report.json and analysis/ (series the tools in tools/
+# derived from frames, e.g. the layer fractions of segregation_analysis.py
+# --frames, merged piece by piece). Frames are left out (they are large;
 # a resumed run writes the frames from its checkpoint on, and the renders
 # made from earlier frames are committed under renders/). scripts/paper-runs.sh
 # restores a scene by itself when runs/<scene> has no checkpoint. Set
@@ -25,7 +27,7 @@ case $action in
     [ -f "$dir/checkpoint.h5" ] || { echo "run-state: $dir/checkpoint.h5: missing, nothing to save" >&2; exit 2; }
     mkdir -p run-state
     files=()
-    for f in checkpoint.h5 probes gas_steps.csv series.pvd scene.resolved.toml report.json; do
+    for f in checkpoint.h5 probes gas_steps.csv series.pvd scene.resolved.toml report.json analysis; do
       [ -e "$dir/$f" ] && files+=("$f")
     done
     tar -C "$dir" -cJf "$archive.tmp" "${files[@]}"

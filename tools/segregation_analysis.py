@@ -13,12 +13,24 @@ minus glass) and box.csv (the box's y and vy), and prints for each run:
 - how dh changes while the box moves up and while it moves down (the
   paper: it falls as the box rises, rises more as the box falls): the sum
   of the increments of dh over the samples with vy > 0 and with vy < 0.
+
+With --frames, also the paper's end state ("a layer of bronze particles at
+the top ... exclusively glass particles at the bottom"), from the particle
+frames: the bronze number fraction of the top and of the bottom quarter of
+the bed (the quarters by particle count; a random mixture of 25 % bronze
+gives 0.25 in both, a bronze layer on top 1.0 and 0.0), per frame and as
+means over --window seconds. The per-frame values are kept in
+RUN_DIR/analysis/layers.csv and merged with what is already there, so the
+series stays whole when the frames of earlier pieces of a run are on
+another machine (scripts/run-state.sh carries analysis/).
 Plain Python 3, no numpy.
 """
 import argparse
 import csv
 import math
 import os
+
+from vtu_frames import frame_times, read_vtu
 
 
 def read(path):
@@ -76,13 +88,70 @@ def analyse(run, f):
     return cycles
 
 
+def layer_fractions(path, bronze, quarter):
+    """Bronze number fraction of the top and bottom `quarter` of the
+    particles by height in one frame; and the number of bronze particles."""
+    a = read_vtu(path, ["Points", "material"])
+    ys = sorted((p[1], m == bronze) for p, m in zip(a["Points"], a["material"]))
+    k = max(1, round(quarter * len(ys)))
+    top = sum(b for _, b in ys[-k:]) / k
+    bottom = sum(b for _, b in ys[:k]) / k
+    return top, bottom, sum(b for _, b in ys)
+
+
+def layers(run, bronze, quarter, window):
+    """Merges the frames' layer fractions into RUN/analysis/layers.csv and
+    prints their means per window."""
+    out = os.path.join(run, "analysis", "layers.csv")
+    rows = {}
+    if os.path.exists(out):
+        with open(out) as f:
+            for r in csv.DictReader(f):
+                rows[float(r["t"])] = (float(r["top_bronze"]), float(r["bottom_bronze"]))
+    added = 0
+    n_bronze = None
+    for t, path in frame_times(run):
+        if not os.path.exists(path) or any(abs(t - s) < 1e-9 for s in rows):
+            continue
+        top, bottom, n_bronze = layer_fractions(path, bronze, quarter)
+        rows[t] = (top, bottom)
+        added += 1
+    if not rows:
+        print(f"  layers: no frames and no {out}")
+        return
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    with open(out + ".tmp", "w") as f:
+        f.write("t,top_bronze,bottom_bronze\n")
+        for t in sorted(rows):
+            f.write(f"{t:.9g},{rows[t][0]:.6f},{rows[t][1]:.6f}\n")
+    os.replace(out + ".tmp", out)
+    ts = sorted(rows)
+    extra = f"; material {bronze} has {n_bronze} particles" if n_bronze is not None else ""
+    print(f"  layers ({out}: {len(ts)} frames, {added} new{extra}); bronze fraction of the"
+          f" top / bottom {100 * quarter:g} % of the particles by height, means over {window:g} s:")
+    k = 0
+    while k * window <= ts[-1] + 1e-12:
+        sel = [rows[t] for t in ts if k * window <= t < (k + 1) * window]
+        if sel:
+            print(f"    {k * window:6.3f} - {(k + 1) * window:6.3f} s  top {sum(s[0] for s in sel) / len(sel):.3f}"
+                  f"  bottom {sum(s[1] for s in sel) / len(sel):.3f}  ({len(sel)} frames)")
+        k += 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--frequency", type=float, default=55.0)
+    ap.add_argument("--frames", action="store_true", help="also the top/bottom layer fractions from the frames")
+    ap.add_argument("--bronze-material", type=int, default=0,
+                    help="index of the bronze material in the frames' material array (0: the scenes' first)")
+    ap.add_argument("--quarter", type=float, default=0.25, help="fraction of the particles in a layer")
+    ap.add_argument("--window", type=float, default=0.1, help="averaging window for the layer fractions (s)")
     a = ap.parse_args()
     for r in a.runs:
         analyse(r, a.frequency)
+        if a.frames:
+            layers(r, a.bronze_material, a.quarter, a.window)
 
 
 if __name__ == "__main__":
