@@ -14,6 +14,13 @@
 //       box acceleration a = -A w^2 sin(w t).
 // Measured by least squares over two periods (after 2 ms), in phase with
 // and in quadrature to the box velocity / acceleration.
+//
+// Then with a porous plug held fixed in the lab (a bed the box moves
+// around: rows at y = 5-7.5 mm, Darcy drag B = 5e5 kg/m^3/s, that of a
+// packed bed of the paper's particles): every bit of the box's swept flux
+// must pass through the plug, so the pressure drop across it is
+// B L A w cos(w t) (Darcy; L = 2.5 mm), 389 Pa, the size of the bed's in
+// case 3. Air bypassing the plug through the walls would lower it.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -49,9 +56,16 @@ std::array<double, 3> fit3(const std::vector<std::array<double, 3>>& samples) {
   return c;
 }
 
-}  // namespace
+struct BoxRun {
+  std::array<double, 3> velocity;  // mean gas velocity inside / (A w): offset, cos (in phase), sin
+  std::array<double, 3> dp;        // p(low row) - p(high row), Pa: offset, sin, cos
+  double column, weight;           // rho A w^2 dy and rho g dy, Pa
+  double mass_drift;               // relative change of the domain's gas mass
+};
 
-TEST_CASE("a closed immersed box carries its gas: no leak, rigid-column pressure", "[ibm]") {
+// The vibrated box over two periods (after 2 ms of start-up); plug_drag:
+// the Darcy coefficient of a plug held fixed in the lab (0: none).
+BoxRun vibrated_box(double plug_drag) {
   const double h = 0.25e-3, A = 0.9e-3, f = 55.0, w = 2 * M_PI * f, g = 9.81, depth = 1.1e-4;
   GasGrid<2> grid({39, 65}, {0.0, 0.0}, {39 * h, 65 * h}, {false, false}, depth);
   GasSettings s;
@@ -73,6 +87,17 @@ TEST_CASE("a closed immersed box carries its gas: no leak, rigid-column pressure
   ibm.update(bodies, gas);
   const std::vector<double> eps(grid.total, 1.0);
   gas.initialize(eps);
+  if (plug_drag > 0) {
+    // Faces 20-29 of both components (y 5-7.5 mm), across the whole width;
+    // a plug at rest: S = B v_plug = 0.
+    for (int a = 0; a < 2; ++a) {
+      gas.drag_coefficient()[a].assign(grid.total, 0.0);
+      gas.drag_source()[a].assign(grid.total, 0.0);
+      for (int i = 0; i < 39; ++i)
+        for (int j = 20; j < 30; ++j) gas.drag_coefficient()[a][grid.index({i, j})] = plug_drag;
+    }
+  }
+  const double m0 = gas.total_mass();
 
   // Inside the box at every phase, at least 3 cells from its walls (the
   // solid-fraction band is ~1 cell wide): x 1.5..8.25 mm, y 3.15..13.05 mm.
@@ -107,13 +132,23 @@ TEST_CASE("a closed immersed box carries its gas: no leak, rigid-column pressure
     rho_mean += rho / (2 * np);
   }
   rho_mean /= static_cast<double>(dp.size());
-  const auto cv = fit3(vel);
-  const auto cp = fit3(dp);
-  const double column = rho_mean * A * w * w * dy, weight = rho_mean * g * dy;
-  std::printf("mean gas velocity inside / box velocity: in phase %.5f, quadrature %+.5f, offset %+.5f\n", cv[1],
-              cv[2], cv[0]);
-  std::printf("p(%.2f mm) - p(%.2f mm): %.4f Pa + %.4f Pa sin(wt) + %.4f Pa cos(wt); rigid column: %.4f - %.4f sin(wt)\n",
-              1e3 * grid.cell_center(1, jlo), 1e3 * grid.cell_center(1, jhi), cp[0], cp[1], cp[2], weight, column);
+  const BoxRun r{fit3(vel), fit3(dp), rho_mean * A * w * w * dy, rho_mean * g * dy, gas.total_mass() / m0 - 1};
+  std::printf("plug B = %g: mean gas velocity inside / box velocity: in phase %.5f, quadrature %+.5f, offset %+.5f\n",
+              plug_drag, r.velocity[1], r.velocity[2], r.velocity[0]);
+  std::printf("  p(%.2f mm) - p(%.2f mm): %.4f Pa + %.4f Pa sin(wt) + %.4f Pa cos(wt); rigid column: %.4f - %.4f sin(wt);"
+              " domain gas mass drift %.3e\n",
+              1e3 * grid.cell_center(1, jlo), 1e3 * grid.cell_center(1, jhi), r.dp[0], r.dp[1], r.dp[2], r.weight,
+              r.column, r.mass_drift);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a closed immersed box carries its gas: no leak, rigid-column pressure", "[ibm]") {
+  const BoxRun r = vibrated_box(0.0);
+  const auto& cv = r.velocity;
+  const auto& cp = r.dp;
+  const double column = r.column, weight = r.weight;
   // Measured: in phase 1.00004, quadrature 0.00000, offset 0.00000; the
   // inertia term 1.2228 Pa against 1.2231 Pa, the weight 0.1116 Pa exactly,
   // the out-of-phase pressure 0.0042 Pa.
@@ -132,4 +167,23 @@ TEST_CASE("a closed immersed box carries its gas: no leak, rigid-column pressure
   CHECK(-cp[1] == Approx(column).epsilon(0.005));
   CHECK(std::abs(cp[2]) < 0.01 * column);
   CHECK(cp[0] == Approx(weight).margin(0.005));
+}
+
+TEST_CASE("a box moving around a fixed porous plug pumps its whole swept flux through it", "[ibm]") {
+  const double B = 5e5, L = 2.5e-3, A = 0.9e-3, w = 2 * M_PI * 55.0;
+  const BoxRun r = vibrated_box(B);
+  const double darcy = B * L * A * w;  // 388.8 Pa
+  // Measured: 388.52 Pa in phase with the box velocity (0.07 % low), 4.09 Pa
+  // in phase with its acceleration (the rigid column's -1.22 Pa plus the
+  // compression of the gas on either side of the plug, ~1.4 % of the drop,
+  // in quadrature by nature). Tolerance 0.5 %: what bypasses the plug
+  // through the walls lowers the in-phase drop one for one.
+  CHECK(r.dp[2] == Approx(darcy).epsilon(0.005));
+  CHECK(std::abs(r.dp[1]) < 0.03 * darcy);
+  // The moving diffuse walls with 389 Pa across the plug exchange a little
+  // gas with the solid outside the box: the domain's mass rises by 1.1e-4
+  // over the two periods here (the interior's mean pressure by ~290 Pa/s;
+  // in scenes/vibrated_bed_air.toml it falls by ~430 Pa/s, 0.4 %/s of the
+  // absolute pressure; without the plug, -9e-7). A guard at 5e-4.
+  CHECK(std::abs(r.mass_drift) < 5e-4);
 }
