@@ -18,8 +18,10 @@ With --frames, also the paper's end state ("a layer of bronze particles at
 the top ... exclusively glass particles at the bottom"), from the particle
 frames: the bronze number fraction of the top and of the bottom quarter of
 the bed (the quarters by particle count; a random mixture of 25 % bronze
-gives 0.25 in both, a bronze layer on top 1.0 and 0.0), per frame and as
-means over --window seconds. The per-frame values are kept in
+gives 0.25 in both, a bronze layer on top 1.0 and 0.0), and the tilt of
+the bed surface (the paper's Fig. 8 in vacuum: "severely tilted"): the
+least-squares slope across the box of the 97th-percentile particle height
+in 8 columns, per frame and as means over --window seconds. The per-frame values are kept in
 RUN_DIR/analysis/layers.csv and merged with what is already there, so the
 series stays whole when the frames of earlier pieces of a run are on
 another machine (scripts/run-state.sh carries analysis/).
@@ -88,15 +90,29 @@ def analyse(run, f):
     return cycles
 
 
-def layer_fractions(path, bronze, quarter):
+def layer_fractions(path, bronze, quarter, columns=8):
     """Bronze number fraction of the top and bottom `quarter` of the
-    particles by height in one frame; and the number of bronze particles."""
+    particles by height in one frame, the surface slope (dy/dx of the
+    97th-percentile height in `columns` columns across the particles'
+    x range), and the number of bronze particles."""
     a = read_vtu(path, ["Points", "material"])
     ys = sorted((p[1], m == bronze) for p, m in zip(a["Points"], a["material"]))
     k = max(1, round(quarter * len(ys)))
     top = sum(b for _, b in ys[-k:]) / k
     bottom = sum(b for _, b in ys[:k]) / k
-    return top, bottom, sum(b for _, b in ys)
+    xs = [p[0] for p in a["Points"]]
+    x0, x1 = min(xs), max(xs)
+    cols = [[] for _ in range(columns)]
+    for p in a["Points"]:
+        cols[min(columns - 1, int((p[0] - x0) / (x1 - x0) * columns))].append(p[1])
+    cx, cy = [], []
+    for c, hs in enumerate(cols):
+        if hs:
+            hs.sort()
+            cx.append(x0 + (c + 0.5) * (x1 - x0) / columns)
+            cy.append(hs[int(0.97 * (len(hs) - 1))])
+    slope = fit(cx, cy)[0] if len(cx) >= 3 else math.nan
+    return top, bottom, slope, sum(b for _, b in ys)
 
 
 def layers(run, bronze, quarter, window):
@@ -107,34 +123,38 @@ def layers(run, bronze, quarter, window):
     if os.path.exists(out):
         with open(out) as f:
             for r in csv.DictReader(f):
-                rows[float(r["t"])] = (float(r["top_bronze"]), float(r["bottom_bronze"]))
+                rows[float(r["t"])] = (float(r["top_bronze"]), float(r["bottom_bronze"]), float(r["surface_slope"]))
     added = 0
     n_bronze = None
     for t, path in frame_times(run):
         if not os.path.exists(path) or any(abs(t - s) < 1e-9 for s in rows):
             continue
-        top, bottom, n_bronze = layer_fractions(path, bronze, quarter)
-        rows[t] = (top, bottom)
+        top, bottom, slope, n_bronze = layer_fractions(path, bronze, quarter)
+        rows[t] = (top, bottom, slope)
         added += 1
     if not rows:
         print(f"  layers: no frames and no {out}")
         return
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with open(out + ".tmp", "w") as f:
-        f.write("t,top_bronze,bottom_bronze\n")
+        f.write("t,top_bronze,bottom_bronze,surface_slope\n")
         for t in sorted(rows):
-            f.write(f"{t:.9g},{rows[t][0]:.6f},{rows[t][1]:.6f}\n")
+            f.write(f"{t:.9g},{rows[t][0]:.6f},{rows[t][1]:.6f},{rows[t][2]:.6f}\n")
     os.replace(out + ".tmp", out)
     ts = sorted(rows)
     extra = f"; material {bronze} has {n_bronze} particles" if n_bronze is not None else ""
     print(f"  layers ({out}: {len(ts)} frames, {added} new{extra}); bronze fraction of the"
-          f" top / bottom {100 * quarter:g} % of the particles by height, means over {window:g} s:")
+          f" top / bottom {100 * quarter:g} % of the particles by height; surface slope (mean, and mean |slope|"
+          f" in degrees); means over {window:g} s:")
     k = 0
     while k * window <= ts[-1] + 1e-12:
         sel = [rows[t] for t in ts if k * window <= t < (k + 1) * window]
         if sel:
+            slope = sum(s[2] for s in sel) / len(sel)
+            tilt = sum(abs(math.degrees(math.atan(s[2]))) for s in sel) / len(sel)
             print(f"    {k * window:6.3f} - {(k + 1) * window:6.3f} s  top {sum(s[0] for s in sel) / len(sel):.3f}"
-                  f"  bottom {sum(s[1] for s in sel) / len(sel):.3f}  ({len(sel)} frames)")
+                  f"  bottom {sum(s[1] for s in sel) / len(sel):.3f}  slope {slope:+.3f}"
+                  f" ({math.degrees(math.atan(slope)):+.1f} deg, |tilt| {tilt:.1f} deg)  ({len(sel)} frames)")
         k += 1
 
 
