@@ -21,7 +21,10 @@ the bed (the quarters by particle count; a random mixture of 25 % bronze
 gives 0.25 in both, a bronze layer on top 1.0 and 0.0), and the tilt of
 the bed surface (the paper's Fig. 8 in vacuum: "severely tilted"): the
 least-squares slope across the box of the 97th-percentile particle height
-in 8 columns, per frame and as means over --window seconds. The per-frame values are kept in
+in 8 columns; and the gap between the bed and the box floor (Fig. 11's
+gap as the bed flies; the 1st percentile of the particles' lowest points
+above the floor, the box probe's y plus --floor-offset), per frame, as
+means over --window seconds, and the gap by phase of the vibration. The per-frame values are kept in
 RUN_DIR/analysis/layers.csv and merged with what is already there, so the
 series stays whole when the frames of earlier pieces of a run are on
 another machine (scripts/run-state.sh carries analysis/).
@@ -90,12 +93,17 @@ def analyse(run, f):
     return cycles
 
 
-def layer_fractions(path, bronze, quarter, columns=8):
-    """Bronze number fraction of the top and bottom `quarter` of the
-    particles by height in one frame, the surface slope (dy/dx of the
-    97th-percentile height in `columns` columns across the particles'
-    x range), and the number of bronze particles."""
-    a = read_vtu(path, ["Points", "material"])
+COLUMNS = ["top_bronze", "bottom_bronze", "surface_slope", "floor_gap"]
+
+
+def frame_measures(path, bronze, quarter, floor, columns=8):
+    """One frame: the bronze number fraction of the top and bottom `quarter`
+    of the particles by height; the surface slope (dy/dx of the
+    97th-percentile height in `columns` columns across the particles' x
+    range); the gap between the bed and the box floor at height `floor`
+    (1st percentile of the particles' lowest points, y - d/2, minus floor;
+    NaN without a floor); and the number of bronze particles."""
+    a = read_vtu(path, ["Points", "material", "diameter"])
     ys = sorted((p[1], m == bronze) for p, m in zip(a["Points"], a["material"]))
     k = max(1, round(quarter * len(ys)))
     top = sum(b for _, b in ys[-k:]) / k
@@ -112,50 +120,79 @@ def layer_fractions(path, bronze, quarter, columns=8):
             cx.append(x0 + (c + 0.5) * (x1 - x0) / columns)
             cy.append(hs[int(0.97 * (len(hs) - 1))])
     slope = fit(cx, cy)[0] if len(cx) >= 3 else math.nan
-    return top, bottom, slope, sum(b for _, b in ys)
+    gap = math.nan
+    if floor is not None:
+        lows = sorted(p[1] - 0.5 * d for p, d in zip(a["Points"], a["diameter"]))
+        gap = lows[int(0.01 * (len(lows) - 1))] - floor
+    return {"top_bronze": top, "bottom_bronze": bottom, "surface_slope": slope, "floor_gap": gap}, \
+        sum(b for _, b in ys)
 
 
-def layers(run, bronze, quarter, window):
-    """Merges the frames' layer fractions into RUN/analysis/layers.csv and
-    prints their means per window."""
+def layers(run, bronze, quarter, window, frequency, floor_offset):
+    """Merges the frames' measures into RUN/analysis/layers.csv and prints
+    their means per window, and the floor gap by phase of the vibration."""
     out = os.path.join(run, "analysis", "layers.csv")
     rows = {}
     if os.path.exists(out):
         with open(out) as f:
             for r in csv.DictReader(f):
-                rows[float(r["t"])] = (float(r["top_bronze"]), float(r["bottom_bronze"]), float(r["surface_slope"]))
+                rows[float(r["t"])] = {c: float(r.get(c, "nan")) for c in COLUMNS}
+    box_path = os.path.join(run, "probes", "box.csv")
+    box = read(box_path) if os.path.exists(box_path) else None
+
+    def floor_at(t):  # the box probe's y (the body origin) at the nearest sample, plus the offset
+        if not box:
+            return None
+        i = min(range(len(box["t"])), key=lambda q: abs(box["t"][q] - t))
+        return box["y"][i] + floor_offset
+
     added = 0
     n_bronze = None
     for t, path in frame_times(run):
         if not os.path.exists(path) or any(abs(t - s) < 1e-9 for s in rows):
             continue
-        top, bottom, slope, n_bronze = layer_fractions(path, bronze, quarter)
-        rows[t] = (top, bottom, slope)
+        rows[t], n_bronze = frame_measures(path, bronze, quarter, floor_at(t))
         added += 1
     if not rows:
         print(f"  layers: no frames and no {out}")
         return
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with open(out + ".tmp", "w") as f:
-        f.write("t,top_bronze,bottom_bronze,surface_slope\n")
+        f.write("t," + ",".join(COLUMNS) + "\n")
         for t in sorted(rows):
-            f.write(f"{t:.9g},{rows[t][0]:.6f},{rows[t][1]:.6f},{rows[t][2]:.6f}\n")
+            f.write(f"{t:.9g}," + ",".join(f"{rows[t][c]:.6g}" for c in COLUMNS) + "\n")
     os.replace(out + ".tmp", out)
     ts = sorted(rows)
     extra = f"; material {bronze} has {n_bronze} particles" if n_bronze is not None else ""
-    print(f"  layers ({out}: {len(ts)} frames, {added} new{extra}); bronze fraction of the"
+    print(f"  frames ({out}: {len(ts)} frames, {added} new{extra}); bronze fraction of the"
           f" top / bottom {100 * quarter:g} % of the particles by height; surface slope (mean, and mean |slope|"
-          f" in degrees); means over {window:g} s:")
+          f" in degrees); gap below the bed; means over {window:g} s:")
+
+    def mean(sel, c):
+        v = [r[c] for r in sel if not math.isnan(r[c])]
+        return sum(v) / len(v) if v else math.nan
+
     k = 0
     while k * window <= ts[-1] + 1e-12:
         sel = [rows[t] for t in ts if k * window <= t < (k + 1) * window]
         if sel:
-            slope = sum(s[2] for s in sel) / len(sel)
-            tilt = sum(abs(math.degrees(math.atan(s[2]))) for s in sel) / len(sel)
-            print(f"    {k * window:6.3f} - {(k + 1) * window:6.3f} s  top {sum(s[0] for s in sel) / len(sel):.3f}"
-                  f"  bottom {sum(s[1] for s in sel) / len(sel):.3f}  slope {slope:+.3f}"
-                  f" ({math.degrees(math.atan(slope)):+.1f} deg, |tilt| {tilt:.1f} deg)  ({len(sel)} frames)")
+            slope = mean(sel, "surface_slope")
+            tilt = sum(abs(math.degrees(math.atan(r["surface_slope"]))) for r in sel) / len(sel)
+            print(f"    {k * window:6.3f} - {(k + 1) * window:6.3f} s  top {mean(sel, 'top_bronze'):.3f}"
+                  f"  bottom {mean(sel, 'bottom_bronze'):.3f}  slope {slope:+.3f}"
+                  f" ({math.degrees(math.atan(slope)):+.1f} deg, |tilt| {tilt:.1f} deg)"
+                  f"  gap {1e3 * mean(sel, 'floor_gap'):.3f} mm  ({len(sel)} frames)")
         k += 1
+    # The gap against the phase of y = A sin(2 pi f t) (Fig. 11: it opens
+    # as the box passes its top and closes as the bed lands), after 20 ms.
+    bins = [[] for _ in range(8)]
+    for t in ts:
+        if t >= 0.02 and not math.isnan(rows[t]["floor_gap"]):
+            bins[int((t * frequency) % 1.0 * 8)].append(rows[t]["floor_gap"])
+    if any(bins):
+        print("    gap below the bed by phase of the box motion (0: mid-stroke going up, 0.25: top, 0.75: bottom):")
+        print("     " + "  ".join(f"{q / 8:.3f}-{(q + 1) / 8:.3f}: {1e3 * sum(b) / len(b):.3f} mm (n={len(b)})"
+                                  for q, b in enumerate(bins) if b))
 
 
 def main():
@@ -167,11 +204,13 @@ def main():
                     help="index of the bronze material in the frames' material array (0: the scenes' first)")
     ap.add_argument("--quarter", type=float, default=0.25, help="fraction of the particles in a layer")
     ap.add_argument("--window", type=float, default=0.1, help="averaging window for the layer fractions (s)")
+    ap.add_argument("--floor-offset", type=float, default=0.0,
+                    help="height of the box floor above the body origin (m; 0 for geometry/vibrated_box_*.stl)")
     a = ap.parse_args()
     for r in a.runs:
         analyse(r, a.frequency)
         if a.frames:
-            layers(r, a.bronze_material, a.quarter, a.window)
+            layers(r, a.bronze_material, a.quarter, a.window, a.frequency, a.floor_offset)
 
 
 if __name__ == "__main__":
