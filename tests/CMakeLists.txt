@@ -84,3 +84,12 @@ if(TARGET ibdem-render-egl)
 endif()
 ibdem_test(unit_study SOURCES unit/study.cpp LIBS ibdem_app)
 add_dependencies(unit_study ibdem)
+
+# The analysis tools of docs/results.md (plain Python 3) on arrangements
+# whose answers are known.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME tools_segregation_analysis
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/segregation_analysis_test.py
+                 $<TARGET_FILE:ibdem> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOUT 300)
