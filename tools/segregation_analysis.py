@@ -24,10 +24,12 @@ least-squares slope across the box of the 97th-percentile particle height
 in 8 columns; and the gap between the bed and the box floor (Fig. 11's
 gap as the bed flies; the 1st percentile of the particles' lowest points
 above the floor, the box probe's y plus --floor-offset), per frame, as
-means over --window seconds, and the gap by phase of the vibration. The per-frame values are kept in
-RUN_DIR/analysis/layers.csv and merged with what is already there, so the
-series stays whole when the frames of earlier pieces of a run are on
-another machine (scripts/run-state.sh carries analysis/).
+means over --window seconds, and the gap by phase of the vibration. The
+per-frame values are kept in RUN_DIR/analysis/probes/layers.csv (a probe
+folder: `ibdem plot RUN_DIR/analysis --probe layers --columns top_bronze`
+draws them) and merged with what is already there, so the series stays
+whole when the frames of earlier pieces of a run are on another machine
+(scripts/run-state.sh carries analysis/).
 Plain Python 3, no numpy.
 """
 import argparse
@@ -129,9 +131,9 @@ def frame_measures(path, bronze, quarter, floor, columns=8):
 
 
 def layers(run, bronze, quarter, window, frequency, floor_offset):
-    """Merges the frames' measures into RUN/analysis/layers.csv and prints
+    """Merges the frames' measures into RUN/analysis/probes/layers.csv and prints
     their means per window, and the floor gap by phase of the vibration."""
-    out = os.path.join(run, "analysis", "layers.csv")
+    out = os.path.join(run, "analysis", "probes", "layers.csv")
     rows = {}
     if os.path.exists(out):
         with open(out) as f:

@@ -150,7 +150,7 @@ def analyse(slope):
                              text=True)
         assert out.returncode == 0, out.stdout + out.stderr
         print(out.stdout)
-        with open(os.path.join(folder, "out", "analysis", "layers.csv")) as f:
+        with open(os.path.join(folder, "out", "analysis", "probes", "layers.csv")) as f:
             first = next(csv.DictReader(f))
         dh0 = [line for line in out.stdout.splitlines() if "dh(0)" in line][0]
         quarter = len(placed) // 4
