@@ -183,7 +183,7 @@ TEST_CASE("a box moving around a fixed porous plug pumps its whole swept flux th
   // The moving diffuse walls with 389 Pa across the plug exchange a little
   // gas with the solid outside the box: the domain's mass rises by 1.1e-4
   // over the two periods here (the interior's mean pressure by ~290 Pa/s;
-  // in scenes/vibrated_bed_air.toml it falls by ~430 Pa/s, 0.4 %/s of the
-  // absolute pressure; without the plug, -9e-7). A guard at 5e-4.
+  // in scenes/vibrated_bed_air.toml the gas mass fell by 0.12 % over the
+  // first 0.4 s and then stayed; without the plug, -9e-7). A guard at 5e-4.
   CHECK(std::abs(r.mass_drift) < 5e-4);
 }
