@@ -61,31 +61,7 @@ density = 2525.0
 youngs_modulus = 63e9
 poisson_ratio = 0.3
 
-[[contacts]]
-pair = ["bronze", "bronze"]
-friction = 0.3
-damping = 0.048
-
-[[contacts]]
-pair = ["bronze", "glass"]
-friction = 0.3
-damping = 0.048
-
-[[contacts]]
-pair = ["glass", "glass"]
-friction = 0.3
-damping = 0.048
-
-[[contacts]]
-pair = ["bronze", "wall"]
-friction = 0.3
-damping = 0.048
-
-[[contacts]]
-pair = ["glass", "wall"]
-friction = 0.3
-damping = 0.048
-
+{contacts}
 [[particles]]
 material = "bronze"
 file = "bronze.csv"
@@ -119,6 +95,12 @@ body = "box"
 interval = 1e-7
 """
 
+# Every pair that can touch (the scene refuses a missing one); the values
+# do not matter: nothing touches.
+CONTACTS = "".join(f'[[contacts]]\npair = ["{a}", "{b}"]\nfriction = 0.3\ndamping = 0.048\n\n'
+                   for a, b in [("bronze", "bronze"), ("bronze", "glass"), ("glass", "glass"),
+                                ("bronze", "wall"), ("glass", "wall")])
+
 
 def bed(folder, slope):
     """Writes the scene and the two particle files; returns the (y, bronze)
@@ -136,7 +118,7 @@ def bed(folder, slope):
     rows(os.path.join(folder, "glass.csv"), 0, 3)
     rows(os.path.join(folder, "bronze.csv"), 3, 1)
     with open(os.path.join(folder, "scene.toml"), "w") as f:
-        f.write(SCENE.replace("{box}", box))
+        f.write(SCENE.replace("{box}", box).replace("{contacts}", CONTACTS))
     return placed
 
 
