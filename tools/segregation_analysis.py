@@ -40,6 +40,14 @@ import os
 from vtu_frames import frame_times, read_vtu
 
 
+def same_frame(t, s):
+    """Two frame times this close are one frame: 1e-8 relative is above the
+    rounding of 9-digit times written by older versions (5e-9 at 1-10 s, where
+    a 1e-9 s test made a second pass count every frame twice) and far below
+    any frame interval."""
+    return abs(t - s) < 1e-8 * max(1.0, abs(t))
+
+
 def read(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
@@ -138,7 +146,9 @@ def layers(run, bronze, quarter, window, frequency, floor_offset):
     if os.path.exists(out):
         with open(out) as f:
             for r in csv.DictReader(f):
-                rows[float(r["t"])] = {c: float(r.get(c, "nan")) for c in COLUMNS}
+                t = float(r["t"])
+                if not any(same_frame(t, s) for s in rows):  # drops rows doubled by older versions
+                    rows[t] = {c: float(r.get(c, "nan")) for c in COLUMNS}
     box_path = os.path.join(run, "probes", "box.csv")
     box = read(box_path) if os.path.exists(box_path) else None
 
@@ -151,7 +161,7 @@ def layers(run, bronze, quarter, window, frequency, floor_offset):
     added = 0
     n_bronze = None
     for t, path in frame_times(run):
-        if not os.path.exists(path) or any(abs(t - s) < 1e-9 for s in rows):
+        if not os.path.exists(path) or any(same_frame(t, s) for s in rows):
             continue
         rows[t], n_bronze = frame_measures(path, bronze, quarter, floor_at(t))
         added += 1
@@ -162,7 +172,7 @@ def layers(run, bronze, quarter, window, frequency, floor_offset):
     with open(out + ".tmp", "w") as f:
         f.write("t," + ",".join(COLUMNS) + "\n")
         for t in sorted(rows):
-            f.write(f"{t:.9g}," + ",".join(f"{rows[t][c]:.6g}" for c in COLUMNS) + "\n")
+            f.write(f"{t:.12g}," + ",".join(f"{rows[t][c]:.6g}" for c in COLUMNS) + "\n")
     os.replace(out + ".tmp", out)
     ts = sorted(rows)
     extra = f"; material {bronze} has {n_bronze} particles" if n_bronze is not None else ""

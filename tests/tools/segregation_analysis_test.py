@@ -24,6 +24,7 @@ find:
 """
 import csv
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -134,6 +135,23 @@ def analyse(slope):
         print(out.stdout)
         with open(os.path.join(folder, "out", "analysis", "probes", "layers.csv")) as f:
             first = next(csv.DictReader(f))
+        # A second pass adds nothing, also with frame times past 1 s (9-digit
+        # times once made every later frame count twice).
+        pvd = os.path.join(folder, "out", "series.pvd")
+        with open(pvd) as f:
+            text = f.read()
+        with open(pvd, "w") as f:
+            f.write(re.sub(r'timestep="([^"]+)"', lambda m: f'timestep="{float(m.group(1)) + 1.0000012345678:.17g}"',
+                           text))
+        os.remove(os.path.join(folder, "out", "analysis", "probes", "layers.csv"))
+        for _ in range(2):
+            again = subprocess.run([sys.executable, tool, os.path.join(folder, "out"), "--frames"],
+                                   capture_output=True, text=True)
+            assert again.returncode == 0, again.stdout + again.stderr
+        with open(os.path.join(folder, "out", "analysis", "probes", "layers.csv")) as f:
+            n_rows = sum(1 for _ in csv.DictReader(f))
+        n_frames = text.count("particles_")
+        assert n_rows == n_frames and " 0 new" in again.stdout, (n_rows, n_frames, again.stdout)
         dh0 = [line for line in out.stdout.splitlines() if "dh(0)" in line][0]
         quarter = len(placed) // 4
         expected = (sum(b for _, b in placed[-quarter:]) / quarter, sum(b for _, b in placed[:quarter]) / quarter)
