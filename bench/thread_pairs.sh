@@ -24,11 +24,9 @@ rate() {  # policy threads -> DEM steps per wall second
   rm -rf "$d"; mkdir -p "$d"
   cp "$src"/{checkpoint.h5,report.json,scene.resolved.toml,series.pvd} "$d"/
   cp -r "$src/probes" "$d"/
-  if [ "$1" = unset ]; then
-    env -u OMP_WAIT_POLICY timeout -s INT "$secs" "$ibdem" run "$scene" --out "$d" --resume --end-time "$end" --threads "$2" --quiet > "$d.log" 2>&1 || true
-  else
-    OMP_WAIT_POLICY=$1 timeout -s INT "$secs" "$ibdem" run "$scene" --out "$d" --resume --end-time "$end" --threads "$2" --quiet > "$d.log" 2>&1 || true
-  fi
+  local policy=(-u OMP_WAIT_POLICY)
+  [ "$1" = unset ] || policy+=("OMP_WAIT_POLICY=$1")
+  env "${policy[@]}" timeout -s INT "$secs" "$ibdem" run "$scene" --out "$d" --resume --end-time "$end" --threads "$2" --quiet > "$d.log" 2>&1 || true
   python3 -c "import json;r=json.load(open('$d/report.json'));print('%.0f' % (r['dem_steps_this_run']/r['loop_wall_seconds']))"
 }
 echo "policy   rep  1 thread  2 threads  ratio   (DEM steps per wall s, $secs s each, from t = $t_ckpt s)"
