@@ -28,7 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CGAL 5.5 REQUIRED)
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersCore
              RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources
              ChartsCore RenderingContext2D RenderingContextOpenGL2)
 find_package(PkgConfig REQUIRED)
@@ -54,7 +54,7 @@ add_library(ibdem_io STATIC ${IBDEM_IO_SOURCES})
 target_include_directories(ibdem_io PUBLIC include ${CMAKE_BINARY_DIR}/generated
                            PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ibdem_io PUBLIC ibdem_core VTK::CommonCore VTK::CommonDataModel VTK::IOXML
-                      PRIVATE ${HDF5_C_LIBRARIES} CGAL::CGAL)
+                      PRIVATE VTK::FiltersCore ${HDF5_C_LIBRARIES} CGAL::CGAL)
 
 # Geometry: analytic shapes, STL surfaces through CGAL, distance grids.
 file(GLOB_RECURSE IBDEM_GEOMETRY_SOURCES CONFIGURE_DEPENDS src/geometry/*.cpp)
@@ -105,7 +105,8 @@ endif()
 
 add_executable(ibdem src/main.cpp)
 target_link_libraries(ibdem PRIVATE PkgConfig::OSMESA ibdem_render ibdem_app)
-vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+vtk_module_autoinit(TARGETS ibdem ibdem_io ibdem_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+                    VTK::FiltersCore)
 vtk_module_autoinit(TARGETS ibdem ibdem_render ibdem_render_frames MODULES ${IBDEM_RENDER_MODULES})
 if(TARGET ibdem-render-egl)
   add_dependencies(ibdem ibdem-render-egl)

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Reads the particle frames ibdem writes (frames/particles_NNNNNN.vtu,
-appended data, base64 or raw, zlib-compressed or not, UInt32 headers) and the times from
+"""Reads the particle frames ibdem writes (frames/particles_NNNNNN.vtu:
+inline binary since 0.5, appended data before, base64 or raw, zlib-compressed
+or not, UInt32 headers) and the times from
 series.pvd, in plain Python 3 (no numpy, no VTK). Used by the analysis
 tools in tools/; ParaView reads the same files.
 
@@ -17,11 +18,26 @@ import zlib
 _TYPES = {"Float64": "d", "Float32": "f", "Int32": "i", "Int64": "q", "UInt8": "B", "UInt32": "I", "UInt64": "Q"}
 
 
+def _wanted(attrs, fmt, names):
+    """Whether to read the array: in this layout, asked for, of a number type."""
+    return attrs.get("format") == fmt and (not names or attrs.get("Name") in names) and attrs.get("type") in _TYPES
+
+
+def _values(attrs, raw):
+    """The decoded bytes as numbers, tuples when the array has several components."""
+    code = _TYPES[attrs["type"]]
+    ncomp = int(attrs.get("NumberOfComponents", "1"))
+    vals = struct.unpack("<%d%s" % (len(raw) // struct.calcsize(code), code), raw)
+    return vals if ncomp == 1 else [vals[i:i + ncomp] for i in range(0, len(vals), ncomp)]
+
+
 def read_vtu(path, names=None):
     """{array name: list of values (tuples when it has several components)}
     for the point arrays (and 'Points'); only `names` if given."""
     with open(path, "rb") as f:
         data = f.read()
+    if b"<AppendedData" not in data:
+        return _read_inline(path, data.decode(), names)
     start = data.index(b"<AppendedData")
     head = data[:start].decode()
     enc = re.search(rb'encoding="(\w+)"', data[start:start + 100]).group(1)
@@ -34,11 +50,8 @@ def read_vtu(path, names=None):
     out = {}
     for m in re.finditer(r"<DataArray([^>]*)/?>", head):
         attrs = dict(re.findall(r'(\w+)="([^"]*)"', m.group(1)))
-        name = attrs.get("Name")
-        if attrs.get("format") != "appended" or (names and name not in names):
+        if not _wanted(attrs, "appended", names):
             continue
-        code = _TYPES[attrs["type"]]
-        ncomp = int(attrs.get("NumberOfComponents", "1"))
         off = int(attrs["offset"])
         if enc == b"base64":
             raw = _base64_array(blob, off, compressed)
@@ -53,8 +66,21 @@ def read_vtu(path, names=None):
         else:
             (nbytes,) = struct.unpack_from("<I", blob, off)
             raw = blob[off + 4:off + 4 + nbytes]
-        vals = struct.unpack("<%d%s" % (len(raw) // struct.calcsize(code), code), raw)
-        out[name] = vals if ncomp == 1 else [vals[i:i + ncomp] for i in range(0, len(vals), ncomp)]
+        out[attrs["Name"]] = _values(attrs, raw)
+    return out
+
+
+def _read_inline(path, text, names):
+    """Frames with every array inline (format="binary": base64 of the header,
+    then base64 of the (compressed) data, in the DataArray element)."""
+    compressed = 'compressor="vtkZLibDataCompressor"' in text
+    if 'header_type="UInt32"' not in text:
+        raise ValueError(path + ": only UInt32 headers are read")
+    out = {}
+    for m in re.finditer(r"<DataArray([^>]*)>([A-Za-z0-9+/=\s]*)", text):  # the data precede any InformationKey
+        attrs = dict(re.findall(r'(\w+)="([^"]*)"', m.group(1)))
+        if _wanted(attrs, "binary", names):
+            out[attrs["Name"]] = _values(attrs, _base64_array(m.group(2).strip().encode(), 0, compressed))
     return out
 
 

@@ -162,7 +162,12 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   double next_frame = 0, output_seconds = 0;
   auto write_frame = [&](double t) {
     const auto t0 = Clock::now();
-    frames->write_particles(t, dem.particles());
+    std::vector<Vec<D>> fc;
+    std::vector<int> z;
+    ParticleExtras<D> extras;
+    if (s.output.contact_force) extras.contact_force = &(fc = dem.contact_force_sum());
+    if (s.output.coordination_number) extras.coordination = &(z = dem.coordination_numbers());
+    frames->write_particles(t, dem.particles(), extras);
     if (gas) frames->write_gas(t, *gas, sim.ibm() ? &sim.ibm()->cell_alpha() : nullptr);
     if (!sim.bodies().empty()) frames->write_bodies(t, sim.bodies());
     if (o.on_frame) o.on_frame(res.out_dir, frames->frames() - 1, t);
@@ -171,7 +176,12 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     output_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   };
   if (s.output.interval > 0) {
-    frames.emplace(res.out_dir);
+    FrameLabels labels;
+    for (const auto& m : s.materials) labels.materials.push_back(m.name);
+    labels.lower = s.lower;
+    labels.upper = s.upper;
+    labels.clip_bodies = true;
+    frames.emplace(res.out_dir, labels);
     if (resume) {
       frames->load_state(*resume);
       next_frame = resume->scalar("run/next_frame");

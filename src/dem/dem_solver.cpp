@@ -430,7 +430,36 @@ std::size_t DemSolver<D>::active_contacts() const {
   for (const auto& h : hist_) c += h.radius > 0;
   for (const auto& wh : wall_hist_)
     for (const auto& h : wh) c += h.radius > 0;
+  for (const auto& bh : body_hist_)
+    for (const auto& h : bh) c += h.radius > 0;
   return c;
+}
+
+template <int D>
+std::vector<Vec<D>> DemSolver<D>::contact_force_sum() const {
+  // Eq. 1's force less gravity and the fluid force: what the contacts give.
+  std::vector<Vec<D>> f(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    f[i] = p_.f[i] - g_ * p_.mass[i];
+    if (!f_ext_.empty()) f[i] -= f_ext_[i];
+  }
+  return f;
+}
+
+template <int D>
+std::vector<int> DemSolver<D>::coordination_numbers() const {
+  std::vector<int> z(p_.size(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k)
+      if (hist_[k].radius > 0) {
+        ++z[i];
+        ++z[nl_.partner[k]];
+      }
+  for (const auto& wh : wall_hist_)
+    for (std::size_t i = 0; i < wh.size(); ++i) z[i] += wh[i].radius > 0;
+  for (const auto& bh : body_hist_)
+    for (std::size_t i = 0; i < bh.size(); ++i) z[i] += bh[i].radius > 0;
+  return z;
 }
 
 template <int D>

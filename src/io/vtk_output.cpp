@@ -1,6 +1,9 @@
 #include "ibdem/io/vtk_output.hpp"
 
 #include <vtkCellArray.h>
+#include <vtkClipPolyData.h>
+#include <vtkFieldData.h>
+#include <vtkStringArray.h>
 #include <vtkCellData.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -10,6 +13,7 @@
 #include <vtkXMLWriter.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkTypeInt64Array.h>
@@ -27,12 +31,37 @@ namespace ibdem {
 
 namespace fs = std::filesystem;
 
-FrameSeries::FrameSeries(std::string run_dir) : dir_(std::move(run_dir)) {
-  fs::create_directories(fs::path(dir_) / "frames");
+namespace {
+
+// The frame's time, as ParaView's readers expect it (field data "TimeValue").
+void stamp_time(vtkDataObject* d, double t) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName("TimeValue");
+  a->SetNumberOfTuples(1);
+  a->SetValue(0, t);
+  d->GetFieldData()->AddArray(a);
+}
+
+// Names per point beside an integer index array.
+vtkSmartPointer<vtkStringArray> name_array(const char* name, vtkIdType n) {
+  auto a = vtkSmartPointer<vtkStringArray>::New();
+  a->SetName(name);
+  a->SetNumberOfValues(n);
+  return a;
+}
+
+}  // namespace
+
+FrameSeries::FrameSeries(std::string run_dir, FrameLabels labels) : dir_(std::move(run_dir)), labels_(std::move(labels)) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir_) / "frames", ec);
+  if (ec || !fs::is_directory(fs::path(dir_) / "frames"))
+    throw RunError((fs::path(dir_) / "frames").string() + ": cannot make the frames folder (" +
+                   (ec ? ec.message() : std::string("a file of that name is in the way")) + ")");
 }
 
 template <int D>
-void FrameSeries::write_particles(double t, const Particles<D>& p) {
+void FrameSeries::write_particles(double t, const Particles<D>& p, const ParticleExtras<D>& extras) {
   const vtkIdType n = static_cast<vtkIdType>(p.size());
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
@@ -56,6 +85,20 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
   vtkNew<vtkTypeInt64Array> id;
   id->SetName("id");
   id->SetNumberOfTuples(n);
+  auto mat_name = name_array("material_name", n);
+  vtkSmartPointer<vtkDoubleArray> fc;
+  vtkSmartPointer<vtkIntArray> coord;
+  if (extras.contact_force) {
+    fc = vtkSmartPointer<vtkDoubleArray>::New();
+    fc->SetName("contact_force");
+    fc->SetNumberOfComponents(3);
+    fc->SetNumberOfTuples(n);
+  }
+  if (extras.coordination) {
+    coord = vtkSmartPointer<vtkIntArray>::New();
+    coord->SetName("coordination_number");
+    coord->SetNumberOfTuples(n);
+  }
   vtkNew<vtkUnstructuredGrid> grid;
   grid->Allocate(n);
   for (vtkIdType i = 0; i < n; ++i) {
@@ -76,6 +119,14 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
     mat->SetValue(i, p.material[i]);
     band->SetValue(i, p.band[i]);
     id->SetValue(i, p.id[i]);
+    const auto m = static_cast<std::size_t>(p.material[i]);
+    mat_name->SetValue(i, m < labels_.materials.size() ? labels_.materials[m] : std::to_string(m));
+    if (fc) {
+      double f[3] = {0, 0, 0};
+      for (int k = 0; k < D; ++k) f[k] = (*extras.contact_force)[i][k];
+      fc->SetTuple(i, f);
+    }
+    if (coord) coord->SetValue(i, (*extras.coordination)[i]);
     grid->InsertNextCell(VTK_VERTEX, 1, &i);
   }
   grid->SetPoints(pts);
@@ -83,6 +134,10 @@ void FrameSeries::write_particles(double t, const Particles<D>& p) {
                           static_cast<vtkDataArray*>(omega), static_cast<vtkDataArray*>(mat),
                           static_cast<vtkDataArray*>(band), static_cast<vtkDataArray*>(id)})
     grid->GetPointData()->AddArray(a);
+  grid->GetPointData()->AddArray(mat_name);
+  if (fc) grid->GetPointData()->AddArray(fc);
+  if (coord) grid->GetPointData()->AddArray(coord);
+  stamp_time(grid, t);
   vtkNew<vtkXMLUnstructuredGridWriter> wr;
   wr->SetInputData(grid);
   add_frame(wr, t, "particles", 0, particle_frames_++);
@@ -126,6 +181,7 @@ void FrameSeries::write_gas(double t, const GasSolver<D>& gas, const std::vector
     vel->SetTuple(k, u);
   }
   img->GetCellData()->AddArray(vel);
+  stamp_time(img, t);
   vtkNew<vtkXMLImageDataWriter> wr;
   wr->SetInputData(img);
   add_frame(wr, t, "gas", 1, gas_frames_++);
@@ -141,6 +197,7 @@ void FrameSeries::write_bodies(double t, const std::vector<RigidBody<D>>& bodies
   vel->SetNumberOfComponents(3);
   vtkNew<vtkIntArray> index;
   index->SetName("body");
+  auto body_name = name_array("body_name", 0), mat_name = name_array("material_name", 0);
   std::vector<Vec<3>> P;
   std::vector<std::array<int, 3>> T;
   auto add_point = [&](const RigidBody<D>& b, int bi, const Vec<3>& y) {
@@ -152,6 +209,9 @@ void FrameSeries::write_bodies(double t, const std::vector<RigidBody<D>>& bodies
     for (int k = 0; k < D; ++k) vv[k] = v[k];
     vel->InsertNextTuple(vv);
     index->InsertNextValue(bi);
+    body_name->InsertNextValue(b.name());
+    const auto m = static_cast<std::size_t>(b.material());
+    mat_name->InsertNextValue(m < labels_.materials.size() ? labels_.materials[m] : std::to_string(m));
     return pts->InsertNextPoint(x[0], x[1], D == 2 ? 0.0 : x[2]);
   };
   for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
@@ -188,8 +248,34 @@ void FrameSeries::write_bodies(double t, const std::vector<RigidBody<D>>& bodies
   if (D == 3) poly->SetPolys(cells); else poly->SetLines(cells);
   poly->GetPointData()->AddArray(vel);
   poly->GetPointData()->AddArray(index);
+  poly->GetPointData()->AddArray(body_name);
+  poly->GetPointData()->AddArray(mat_name);
   vtkNew<vtkXMLPolyDataWriter> wr;
-  wr->SetInputData(poly);
+  // A container's surface (the pipe) reaches past the domain; ParaView
+  // shows what is written, so the surface is cut at the domain's faces, one
+  // plane at a time (a plane's function is linear along the long triangles
+  // of an analytic surface, so the cut is exact; a box function is not).
+  vtkSmartPointer<vtkPolyData> shown = poly.Get();
+  if (labels_.clip_bodies && pts->GetNumberOfPoints() > 0) {
+    for (int k = 0; k < D; ++k)
+      for (int side = -1; side <= 1; side += 2) {
+        vtkNew<vtkPlane> plane;
+        double origin[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+        origin[k] = side < 0 ? labels_.lower[k] : labels_.upper[k];
+        normal[k] = -side;  // into the domain: the kept side
+        plane->SetOrigin(origin);
+        plane->SetNormal(normal);
+        vtkNew<vtkClipPolyData> clip;
+        clip->SetInputData(shown);
+        clip->SetClipFunction(plane);
+        clip->Update();
+        auto cut = vtkSmartPointer<vtkPolyData>::New();  // detached from the filter (deleted below)
+        cut->ShallowCopy(clip->GetOutput());
+        shown = cut;
+      }
+  }
+  stamp_time(shown, t);
+  wr->SetInputData(shown);
   add_frame(wr, t, "bodies", 2, body_frames_++);
 }
 
@@ -197,7 +283,7 @@ void FrameSeries::add_frame(vtkXMLWriter* wr, double t, const std::string& group
   char name[96];
   std::snprintf(name, sizeof name, "frames/%s_%06zu.%s", group.c_str(), k, wr->GetDefaultFileExtension());
   wr->SetFileName((fs::path(dir_) / name).c_str());
-  wr->SetDataModeToAppended();
+  wr->SetDataModeToBinary();  // inline: Debian 12's ParaView cannot read appended data (header)
   wr->SetCompressorTypeToZLib();
   if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
   entries_.push_back({t, group, part, name});
@@ -212,8 +298,8 @@ void FrameSeries::write_pvd() const {
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
          "  <Collection>\n";
     for (const auto& e : entries_)
-      o << "    <DataSet timestep=\"" << e.t << "\" group=\"" << e.group << "\" part=\"" << e.part << "\" file=\""
-        << e.file << "\"/>\n";
+      o << "    <DataSet timestep=\"" << e.t << "\" group=\"" << e.group << "\" part=\"" << e.part << "\" name=\""
+        << e.group << "\" file=\"" << e.file << "\"/>\n";
     o << "  </Collection>\n</VTKFile>\n";
     if (!o) throw RunError(tmp.string() + ": cannot write the series");
   }
@@ -256,8 +342,8 @@ void FrameSeries::load_state(const StateReader& r) {
   write_pvd();
 }
 
-template void FrameSeries::write_particles<2>(double, const Particles<2>&);
-template void FrameSeries::write_particles<3>(double, const Particles<3>&);
+template void FrameSeries::write_particles<2>(double, const Particles<2>&, const ParticleExtras<2>&);
+template void FrameSeries::write_particles<3>(double, const Particles<3>&, const ParticleExtras<3>&);
 template void FrameSeries::write_gas<2>(double, const GasSolver<2>&, const std::vector<double>*);
 template void FrameSeries::write_gas<3>(double, const GasSolver<3>&, const std::vector<double>*);
 template void FrameSeries::write_bodies<2>(double, const std::vector<RigidBody<2>>&);

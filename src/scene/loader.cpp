@@ -522,6 +522,11 @@ class Loader {
       TableReader r(t, schema::table("output"), file_, "[output]", out_table("output"));
       s.output.interval = r.number("interval");
       s.output.checkpoint_interval = r.number("checkpoint_interval");
+      for (const auto& f : r.strings("fields")) {
+        bool& on = f == "contact_force" ? s.output.contact_force : s.output.coordination_number;
+        if (on) r.fail("fields", "lists \"" + f + "\" twice");
+        on = true;
+      }
     }
     const toml::table& t = root.contains("render") ? need_table(root, "render") : empty;
     TableReader r(t, schema::table("render"), file_, "[render]", out_table("render"));

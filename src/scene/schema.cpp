@@ -204,6 +204,8 @@ std::vector<TableSpec> build() {
   s.push_back({"output", "What the run writes besides report.json and probes.", {
       {"interval", T::Number, "s", "1e-3", non_negative, {}, "time between VTK frames; 0 = none"},
       {"checkpoint_interval", T::Number, "s", "0.01", non_negative, {}, "time between checkpoints; 0 = only at the end"},
+      {"fields", T::StringArray, "-", "[]", any, {"contact_force", "coordination_number"},
+       "optional particle-frame arrays: the sum of each particle's contact forces (N), its number of contacts"},
   }});
 
   s.push_back({"render", "Defaults for `ibdem render`, and frames written during a run.", {

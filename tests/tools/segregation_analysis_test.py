@@ -164,9 +164,25 @@ def check(name, got, want, tol):
     return ok
 
 
+def appended_frames_still_read():
+    """Runs of ibdem 0.4 and older wrote appended frames: the tools read them
+    too (a stored fixture frame; its point count from its header)."""
+    sys.path.insert(0, os.path.join(source, "tools"))
+    from vtu_frames import read_vtu
+    path = os.path.join(source, "tests", "render", "fixtures", "bed_2d", "frames", "particles_000002.vtu")
+    with open(path) as f:
+        text = f.read()
+    n = int(re.search(r'NumberOfPoints="(\d+)"', text).group(1))
+    a = read_vtu(path, ["Points", "diameter", "material"])
+    return ("<AppendedData" in text and n > 0 and len(a["Points"]) == n and len(a["diameter"]) == n
+            and all(d > 0 for d in a["diameter"]))
+
+
+appended = appended_frames_still_read()
+print(("ok  " if appended else "FAIL") + " an appended (ibdem 0.4) frame is read")
 flat, dh, _ = analyse(0.0)
 tilted, _, (top, bottom) = analyse(0.05)
-good = all([
+good = appended and all([
     check("flat: t", flat["t"], 0.0, 0.0),
     check("flat: top quarter bronze", flat["top_bronze"], 1.0, 0.0),
     check("flat: bottom quarter bronze", flat["bottom_bronze"], 0.0, 0.0),

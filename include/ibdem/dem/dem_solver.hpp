@@ -63,7 +63,11 @@ class DemSolver {
   std::uint64_t steps() const { return steps_; }
   int neighbor_builds() const { return nl_.builds(); }
   std::size_t listed_pairs() const { return nl_.pair_count(); }
-  std::size_t active_contacts() const;
+  std::size_t active_contacts() const;  // particle-particle, -wall and -body
+  // Per particle, from the last force evaluation: the sum of its contact
+  // forces (particles, walls, bodies; N) and its number of contacts.
+  std::vector<Vec<D>> contact_force_sum() const;
+  std::vector<int> coordination_numbers() const;
   double kinetic_energy() const;   // translational + rotational
   double elastic_energy() const;   // stored in Hertz normal springs (2/5 F d) and tangential springs
   // Largest overlap / smaller radius seen in the last force evaluation.

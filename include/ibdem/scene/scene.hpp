@@ -93,6 +93,7 @@ struct ProbeSpec {
 
 struct OutputSpec {
   double interval = 1e-3, checkpoint_interval = 0.01;
+  bool contact_force = false, coordination_number = false;  // optional particle-frame arrays
 };
 
 struct RenderSpec {
