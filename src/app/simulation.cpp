@@ -162,7 +162,7 @@ void Simulation<D>::make_gas(const StateReader* resume) {
     for (int a = 0; a < 3; ++a) bc[f].wall_velocity[a] = gs.boundaries[f].wall_velocity[a];
   }
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc);
-  coupling_ = std::make_unique<GasParticleCoupling<D>>(grid);
+  coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag);
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "ibdem/coupling/drag/di_felice.hpp"
+#include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/insertion.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/time_step.hpp"
@@ -240,17 +240,18 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
                                          num(l.limit) + " s at the expected gas speed");
     out.push_back(l);
   }
-  // Particle drag relaxation m / beta: the drag is held over a gas step, so
-  // the step must stay below it. Worst case: the smallest particle of each
-  // species in a packed bed (eps = 0.4) at Re -> 0 (Di Felice, largest beta/m).
+  // Particle drag relaxation m / beta, as the scene's drag law gives it: the
+  // drag is held over a gas step, so the step must stay below it. Worst
+  // case: the smallest particle of each species in a packed bed.
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const MaterialSpec& m = s.materials[s.species[k].material];
     const double d = 2 * rmin[k];
     const double mass = m.density * M_PI / 6 * d * d * d;
-    const double beta = drag::DiFelice::beta(rho0, gs.viscosity, d, 0.4, 0.0);
     std::ostringstream det;
-    det << "particle drag relaxation m / beta of " << m.name << " d = " << d << " m in a packed bed (eps = 0.4)";
-    out.push_back({"gas_drag_relaxation_" + m.name, mass / beta, dt, true, det.str()});
+    det << "particle drag relaxation m / beta of " << m.name << " d = " << d << " m in a packed bed (eps = 0.4, "
+        << drag::name_of(gs.drag) << " drag)";
+    out.push_back({"gas_drag_relaxation_" + m.name, drag::relaxation_time(gs.drag, mass, rho0, gs.viscosity, d), dt,
+                   true, det.str()});
   }
 }
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ibdem/coupling/drag/di_felice.hpp"
 
 namespace ibdem {
 
@@ -15,8 +14,8 @@ inline double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 }  // namespace
 
 template <int D>
-GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, double eps_floor)
-    : g_(grid), eps_floor_(eps_floor), cells_(grid.interior()) {
+GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor)
+    : g_(grid), law_(drag), eps_floor_(eps_floor), cells_(grid.interior()) {
   eps_.assign(g_.total, 1.0);
 }
 
@@ -63,14 +62,19 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& g
   }
   const auto& eps = *eps_ptr;
   const auto& rho = gas.density();
-#pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = cell_w_[i].gather(eps), r = cell_w_[i].gather(rho);
-    Vec<D> slip;
-    for (int a = 0; a < D; ++a) slip[a] = face_w_[i][a].gather(gas.fluid_velocity(a)) - p.v[i][a];
-    beta_[i] = drag::DiFelice::beta(r, mu, 2 * p.radius[i], e, norm(slip));  // Eqs. 3, 5
-    v_dep_[i] = p.v[i];
-  }
+  const int threads = gas.settings().threads;
+  std::visit(
+      [&](const auto& law) {  // the law resolved once per step, inlined in the loop
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::size_t i = 0; i < n; ++i) {
+          const double e = cell_w_[i].gather(eps), r = cell_w_[i].gather(rho);
+          Vec<D> slip;
+          for (int a = 0; a < D; ++a) slip[a] = face_w_[i][a].gather(gas.fluid_velocity(a)) - p.v[i][a];
+          beta_[i] = law.beta(r, mu, 2 * p.radius[i], e, norm(slip));  // Eq. 3's eps f_d = beta (u - v)
+          v_dep_[i] = p.v[i];
+        }
+      },
+      law_);
   const double inv_v = 1 / g_.cell_volume();
   for (int a = 0; a < D; ++a) {
     auto& B = gas.drag_coefficient()[a];

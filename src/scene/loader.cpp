@@ -317,7 +317,7 @@ class Loader {
     g.viscosity = r.number("viscosity");
     g.bulk_viscosity = r.number("bulk_viscosity");
     g.time_step = r.number("time_step");
-    g.drag = r.string("drag");
+    g.drag = drag::find_drag_law(r.string("drag"))->model;  // the schema lists the table's names
     g.tolerance = r.number("tolerance");
     g.max_iterations = static_cast<int>(r.integer("max_iterations"));
     g.divergence_residual = r.number("divergence_residual");

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ibdem/coupling/drag/drag_law.hpp"
+
 namespace ibdem::schema {
 
 std::string_view type_name(Type t) {
@@ -53,9 +55,22 @@ const Key* TableSpec::find(std::string_view name) const {
 
 namespace {
 
+// The names and help texts of a model table's rows, as a key's choices.
+template <typename Rows>
+std::vector<std::string> table_names(const Rows& rows) {
+  std::vector<std::string> v;
+  for (const auto& r : rows) v.push_back(r.name);
+  return v;
+}
+template <typename Rows>
+std::vector<std::string> table_help(const Rows& rows) {
+  std::vector<std::string> v;
+  for (const auto& r : rows) v.push_back(r.help);
+  return v;
+}
+
 constexpr Range positive{0.0, kInf, true, false};
 constexpr Range non_negative{0.0, kInf, false, false};
-constexpr Range unit_interval{0.0, 1.0, false, false};
 constexpr Range any{};
 
 std::vector<TableSpec> build() {
@@ -127,7 +142,7 @@ std::vector<TableSpec> build() {
       {"viscosity", T::Number, "Pa s", "1.8e-5", positive, {}, "shear viscosity"},
       {"bulk_viscosity", T::Number, "Pa s", "0.0", non_negative, {}, "bulk viscosity"},
       {"time_step", T::Number, "s", "1e-6", positive, {}, "gas time step, rounded to a whole number of DEM steps"},
-      {"drag", T::String, "-", "\"di_felice\"", any, {"di_felice"}, "drag law (Eq. 5)"},
+      {"drag", T::String, "-", "\"di_felice\"", any, table_names(drag::drag_laws()), "drag law on the particles (Eq. 3's eps f_d)", "", {}, table_help(drag::drag_laws())},
       {"tolerance", T::Number, "-", "1e-6", positive, {}, "continuity residual for the SIMPLE loop"},
       {"max_iterations", T::Integer, "-", "50", {1, 1.0e6}, {}, "SIMPLE iterations per gas step at most"},
       {"divergence_residual", T::Number, "-", "1e-3", positive, {}, "a gas step ending its SIMPLE loop above this continuity residual stops the run (diverging)"},
@@ -257,6 +272,12 @@ std::string describe() {
         << (k.required() ? "required" : k.default_ == "none" ? "-" : "`" + k.default_ + "`") << " | "
         << range << " | " << help << " |\n";
     }
+    for (const auto& k : t.keys)
+      if (!k.choice_help.empty()) {
+        o << "\n`" << k.name << "`:\n";
+        for (std::size_t c = 0; c < k.choices.size(); ++c)
+          o << "- `\"" << k.choices[c] << "\"`: " << k.choice_help[c] << "\n";
+      }
   }
   return o.str();
 }

@@ -69,7 +69,7 @@ void exchange_case(std::array<int, D> n, std::size_t count, bool periodic_x) {
   auto p = test::random_particles<D>(box, count, 40e-6, 60e-6, 0.05, 3);
   std::vector<Vec<D>> x0 = p.x;
   GasSolver<D> gas(b.grid(), b.s, b.bc);
-  GasParticleCoupling<D> cpl(gas.grid());
+  GasParticleCoupling<D> cpl(gas.grid(), drag::DiFelice{});
   gas.initialize(cpl.void_fraction(p));
   std::vector<Vec<D>> f;
   double worst = 0;
@@ -110,7 +110,7 @@ TEST_CASE("a closed box of gas with moving particles keeps its mass", "[gas][cou
   auto p = test::random_particles<2>(box, 300, 40e-6, 60e-6, 0.0, 5);
   std::vector<Vec<2>> x0 = p.x;
   GasSolver<2> gas(b.grid(), b.s, b.bc);
-  GasParticleCoupling<2> cpl(gas.grid());
+  GasParticleCoupling<2> cpl(gas.grid(), drag::DiFelice{});
   gas.initialize(cpl.void_fraction(p));
   const double m0 = gas.total_mass();
   std::vector<Vec<2>> f;

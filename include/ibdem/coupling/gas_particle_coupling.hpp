@@ -19,6 +19,7 @@
 #include <array>
 #include <vector>
 
+#include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/gas/stencil.hpp"
@@ -29,13 +30,14 @@ template <int D>
 class GasParticleCoupling {
  public:
   static constexpr int kCorners = Stencil<D>::kCorners;
-  explicit GasParticleCoupling(const GasGrid<D>& grid, double eps_floor = 0.05);
+  GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor = 0.05);
 
   // Eq. 14: eps_e = 1 - V_p / V_cell per interior cell (storage index
   // space). Also records the weights of every particle for the calls below.
   const std::vector<double>& void_fraction(const Particles<D>& p);
 
-  // Drag coefficients beta_i (Eq. 5 x eps, Di Felice) from the gas state
+  // Drag coefficients beta_i (Eq. 3's eps f_d = beta (u - v), the scene's
+  // drag law: Eq. 5 for Di Felice) from the gas state
   // and the particles' velocities now, spread onto the faces as B and S.
   void deposit_drag(const Particles<D>& p, GasSolver<D>& gas);
 
@@ -59,6 +61,7 @@ class GasParticleCoupling {
 
  private:
   GasGrid<D> g_;
+  drag::DragModel law_;
   double eps_floor_;
   std::vector<std::size_t> cells_;  // interior cells
   std::vector<double> eps_, eps_real_;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "ibdem/coupling/drag/drag_law.hpp"
+
 namespace ibdem {
 
 using Vec3d = std::array<double, 3>;
@@ -54,7 +56,7 @@ struct GasSpec {
   std::vector<int> cells;
   double pressure = 101325, temperature = 293, molar_mass = 0.0288;
   double viscosity = 1.8e-5, bulk_viscosity = 0, time_step = 1e-6;
-  std::string drag = "di_felice";
+  drag::DragModel drag;
   double tolerance = 1e-6;
   int max_iterations = 50;
   double divergence_residual = 1e-3;

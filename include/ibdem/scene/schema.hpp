@@ -44,6 +44,7 @@ struct Key {
   std::string help{};
   std::string sub{};                   // path of the TableSpec for table-valued keys
   std::vector<std::string> only_for{}; // keys that exist only for these values of the table's "type"
+  std::vector<std::string> choice_help{};  // what each choice means (model tables: the row's help)
   bool required() const { return default_.empty(); }
   bool has_default() const { return !default_.empty() && default_ != "none"; }
 };

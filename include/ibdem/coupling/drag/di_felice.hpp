@@ -17,6 +17,9 @@
 namespace ibdem::drag {
 
 struct DiFelice {
+  static constexpr const char* name = "di_felice";
+  static constexpr const char* help =
+      "Di Felice (1994), the paper's Eq. 5: Dallavalle's C_D at the superficial slip, times eps^-chi";
   static double reynolds(double rho, double d, double eps, double slip, double mu) { return rho * d * eps * slip / mu; }
   static double drag_coefficient(double re) {  // C_D, Di Felice (1994)
     const double a = 0.63 + 4.8 / std::sqrt(re);
@@ -27,7 +30,7 @@ struct DiFelice {
     const double l = 1.5 - std::log10(re);
     return 3.7 - 0.65 * std::exp(-0.5 * l * l);
   }
-  // beta of the header comment: kg/s per particle.
+  // beta of the header comment: kg/s per particle; slip = |u - v| (interstitial).
   static double beta(double rho, double mu, double d, double eps, double slip) {
     const double re = reynolds(rho, d, eps, slip, mu);
     const double a = 0.63 * std::sqrt(re) + 4.8;
