@@ -21,6 +21,15 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
   return w;
 }
 
+MaterialTable material_table(const Scene& s) {
+  const int n = static_cast<int>(s.materials.size());
+  std::vector<PairProps> props(static_cast<std::size_t>(n) * n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      if (const ContactSpec* c = s.contact(a, b)) props[a * n + b] = pair_props(s.materials[a], s.materials[b], c->params);
+  return MaterialTable(n, std::move(props));
+}
+
 template <int D>
 Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume, SettleReport settle_report)
     : s_(s), rng_(s.seed), threads_(threads) {
@@ -60,12 +69,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   box.periodic = s.periodic;
   double rmin = 1e300;
   for (double r : p.radius) rmin = std::min(rmin, r);
-  DemSettings ds;
-  ds.dt = dt_;
-  ds.skin = s.dem.skin * rmin;
-  ds.sort_interval = s.dem.sort_interval;
-  ds.max_overlap = s.dem.max_overlap;
-  ds.threads = threads;
+  const DemRun run{dt_, s.dem.skin * rmin, threads};
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s.gravity[k];
   double dsum = 0;
@@ -73,7 +77,8 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
   if (resume) depth_ = resume->scalar("run/slab_depth");  // as summed in the first run's particle order
   for (auto& b : bodies_) b.set_slab_depth(depth_);
-  dem_ = std::make_unique<DemSolver<D>>(std::move(p), MaterialTable(s), box, domain_walls(s), s.wall_material, g, ds);
+  dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), s.wall_material, g,
+                                        s.dem, run);
   if (!bodies_.empty()) dem_->attach_bodies(&bodies_, frame_);
   if (resume) {
     dem_->load_state(*resume);

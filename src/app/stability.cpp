@@ -90,7 +90,7 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     const MaterialSpec& mb = s.materials[mat_b];
     const ContactSpec* c = s.contact(s.species[a].material, mat_b);
     if (!c) return;
-    const PairProps pp = pair_props(ma, mb, c->friction, c->damping);
+    const PairProps pp = pair_props(ma, mb, c->params);
     const double m1 = ma.density * 4.0 / 3.0 * M_PI * std::pow(rmin[a], 3);
     double m_eff = m1, r_eff = rmin[a];
     if (rb > 0) {
@@ -98,11 +98,14 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
       m_eff = m1 * m2 / (m1 + m2);
       r_eff = rmin[a] * rb / (rmin[a] + rb);
     }
-    const double tc = hertz_contact_time(m_eff, r_eff, pp.e_star, v_imp);
+    // The law's contact duration (Hertz: at the impact speed; a linear spring: at any).
+    const double tc = contact::contact_time(s.dem.contact_model, {r_eff, m_eff}, pp, v_imp);
+    const std::string tag = std::visit([](const auto& law) { return std::string(law.limit_tag); }, s.dem.contact_model);
     std::ostringstream d;
-    d << "Hertz contact time / 20 of " << what << " at " << v_imp << " m/s (t_c = " << tc << " s)";
-    StepLimit l{"dem_hertz_" + ma.name + "_" + mb.name + (suffix.empty() ? (rb > 0 ? "" : "_wall") : suffix), tc / 20.0,
-                dt, false, d.str()};
+    d << contact::name_of(s.dem.contact_model) << " contact time / 20 of " << what << " at " << v_imp
+      << " m/s (t_c = " << tc << " s)";
+    StepLimit l{"dem_" + tag + "_" + ma.name + "_" + mb.name + (suffix.empty() ? (rb > 0 ? "" : "_wall") : suffix),
+                tc / 20.0, dt, false, d.str()};
     if (l.violated()) warnings.push_back("time step " + num(dt) + " s gives fewer than 20 steps per " + what + " contact");
     out.push_back(l);
   };

@@ -1,6 +1,9 @@
 // The DEM engine: Eqs. 1-2 integrated by velocity Verlet (the paper's
-// second-order central difference), contact forces of Eqs. 34-36 with
-// Hertz-Mindlin springs.
+// second-order central difference), contact forces of Eqs. 34-36 from the
+// scene's contact law (contact/contact_law.hpp), rolling resistance where a
+// pair has it. Particle-particle, particle-wall and particle-body contacts
+// take one path (contact_response.hpp); they differ only in how the
+// contact is found and where the reaction goes.
 #include "ibdem/dem/dem_solver.hpp"
 
 #include <omp.h>
@@ -10,7 +13,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "ibdem/dem/contact/law.hpp"
+#include "contact_response.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -24,14 +27,16 @@ double seconds_since(Clock::time_point t0) {
 
 template <int D>
 DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-                        int wall_material, Vec<D> gravity, DemSettings settings)
+                        int wall_material, Vec<D> gravity, const DemSettings& settings, DemRun run)
     : p_(std::move(particles)), mat_(std::move(materials)), box_(box), walls_(std::move(walls)),
-      wall_material_(wall_material), g_(gravity), s_(settings) {
+      wall_material_(wall_material), g_(gravity), s_(settings), run_(run), max_overlap_limit_(settings.max_overlap) {
+  rolling_ = mat_.any_rolling();
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
-  nl_.configure(box_, rmax, s_.skin, p_.size());
-  wall_hist_.assign(walls_.size(), std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
-  scratch_.resize(std::max(1, s_.threads));
+  nl_.configure(box_, rmax, run_.skin, p_.size());
+  walls_c_.resize(walls_.size());
+  for (auto& w : walls_c_) w.assign(p_.size(), rolling_);
+  scratch_.resize(std::max(1, run_.threads));
   rebuild();
   compute_forces();
 }
@@ -40,23 +45,41 @@ template <int D>
 void DemSolver<D>::rebuild() {
   const auto t0 = Clock::now();
   std::vector<std::uint32_t> old_offset = std::move(nl_.offset), old_partner = std::move(nl_.partner);
-  std::vector<contact::TangentialHistory<D>> old_hist = std::move(hist_);
+  ContactStore<D> old = std::move(pairs_);
   std::vector<std::int64_t> old_id = p_.id;
 
   if (s_.sort_interval > 0 && nl_.builds() % s_.sort_interval == 0) {
     const std::vector<std::uint32_t> order = nl_.cell_order(p_);
     p_.permute(order);
-    for (auto& wh : wall_hist_) Particles<D>::permute_field(wh, order);
-    for (auto& bh : body_hist_) Particles<D>::permute_field(bh, order);
+    for (auto& w : walls_c_) w.permute(order);
+    for (auto& b : bodies_c_) b.permute(order);
     if (!f_ext_.empty()) Particles<D>::permute_field(f_ext_, order);
   }
   nl_.build(p_);
   index_of_id_.assign(p_.size(), 0);
   for (std::size_t i = 0; i < p_.size(); ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
-  hist_.assign(nl_.pair_count(), {Vec<D>::zero(), 0.0});
-  if (!old_offset.empty()) transfer_history(old_offset, old_partner, old_hist, old_id);
+  pairs_.assign(nl_.pair_count(), rolling_);
+  if (!old_offset.empty()) transfer_history(old_offset, old_partner, old, old_id);
   find_body_candidates();
+  split_work();
   tm_.neighbor += seconds_since(t0);
+}
+
+template <int D>
+void DemSolver<D>::split_work() {
+  // A particle costs its integration and wall tests (~2 listed pairs) plus
+  // its listed pairs; ranges are cut at equal shares of the total.
+  const int nt = std::max(1, run_.threads);
+  const std::size_t n = p_.size();
+  split_.assign(nt + 1, static_cast<std::uint32_t>(n));
+  split_[0] = 0;
+  if (nt == 1 || n == 0) return;
+  const double total = 2.0 * static_cast<double>(n) + static_cast<double>(nl_.pair_count());
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < nt; ++i) {
+    const double done = 2.0 * static_cast<double>(i + 1) + static_cast<double>(nl_.offset[i + 1]);
+    while (t < nt && done >= total * t / nt) split_[t++] = static_cast<std::uint32_t>(i + 1);
+  }
 }
 
 template <int D>
@@ -64,7 +87,8 @@ void DemSolver<D>::attach_bodies(std::vector<RigidBody<D>>* bodies, const Period
   bodies_ = bodies;
   frame_ = frame;
   const std::size_t nb = bodies ? bodies->size() : 0;
-  body_hist_.assign(nb, std::vector<contact::TangentialHistory<D>>(p_.size(), {Vec<D>::zero(), 0.0}));
+  bodies_c_.resize(nb);
+  for (auto& b : bodies_c_) b.assign(p_.size(), rolling_);
   for (auto& sc : scratch_) {
     sc.body_f.assign(nb, Vec<D>::zero());
     sc.body_t.assign(nb, spin_zero<D>());
@@ -116,17 +140,137 @@ bool DemSolver<D>::bodies_moved_far() const {
   return false;
 }
 
-// Particle-body contacts: Hertz-Mindlin (Eqs. 34-36) with the body's
-// material, m* = m_i (a body far heavier than a particle, or driven), at
-// the body's surface velocity at the contact point.
+// Contact history survives rebuilds: each active contact is found again in
+// the new list by the ids of its particles (its orientation may flip).
 template <int D>
-void DemSolver<D>::body_contacts(std::uint32_t lo, std::uint32_t hi, int tid, double& worst, std::int64_t& wi,
-                                 std::int64_t& wj) {
-  ThreadScratch& sc = scratch_[tid];
-  const double dt = s_.dt;
+void DemSolver<D>::transfer_history(const std::vector<std::uint32_t>& old_offset,
+                                    const std::vector<std::uint32_t>& old_partner, const ContactStore<D>& old,
+                                    const std::vector<std::int64_t>& old_id) {
+  auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+    for (std::uint32_t k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k)
+      if (nl_.partner[k] == b) return k;
+    return -1;
+  };
+  const std::size_t n_old = old_offset.size() - 1;
+  for (std::size_t i = 0; i < n_old; ++i) {
+    for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k) {
+      const auto& h = old.hist[k];
+      if (h.radius <= 0.0) continue;
+      const std::uint32_t a = index_of_id_[old_id[i]], b = index_of_id_[old_id[old_partner[k]]];
+      if (std::int64_t q = find(a, b); q >= 0) {
+        pairs_.hist[q] = h;
+        if (rolling_) pairs_.roll[q] = old.roll[k];
+      } else if ((q = find(b, a)) >= 0) {  // stored as seen from the first particle
+        pairs_.hist[q] = {-h.force, h.radius};
+        if (rolling_) pairs_.roll[q] = -old.roll[k];
+      }
+    }
+  }
+}
+
+// ---- the force loop --------------------------------------------------------
+
+template <int D>
+template <class Law, bool Rolling>
+void DemSolver<D>::forces_range(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc) {
+  const double dt = run_.dt;
+  const bool has_ext = !f_ext_.empty();
+  auto& deferred = sc.deferred;
+  deferred.clear();
+  // Eq. 1: gravity and external (fluid) forces; only this thread writes
+  // directly into its own range.
+  for (std::uint32_t i = lo; i < hi; ++i) {
+    p_.f[i] = g_ * p_.mass[i];
+    if (has_ext) p_.f[i] += f_ext_[i];
+    p_.t[i] = spin_zero<D>();
+  }
+  for (std::uint32_t i = lo; i < hi; ++i) {
+    const Vec<D> xi = p_.x[i], vi = p_.v[i];
+    const Spin<D> wi = p_.w[i];
+    const double ri = p_.radius[i], mi = p_.mass[i];
+    const int mati = p_.material[i];
+    Vec<D> fi = Vec<D>::zero();
+    Spin<D> ti = spin_zero<D>();
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_.partner[k];
+      const Vec<D> d = p_.x[j] + nl_.image_shift(nl_.shift[k]) - xi;
+      const double r2 = dot(d, d), rj = p_.radius[j], sum = ri + rj;
+      auto& h = pairs_.hist[k];
+      if (r2 >= sum * sum) {
+        if (h.radius != 0.0) h.radius = 0.0;
+        continue;
+      }
+      const double inv_r = 1.0 / std::sqrt(r2), mj = p_.mass[j];
+      const double overlap = sum - r2 * inv_r;
+      const Vec<D> nrm = d * inv_r;
+      const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
+      const Vec<D> v_rel = (vi + spin_cross(wi, nrm * li)) - (p_.v[j] + spin_cross(p_.w[j], nrm * (-lj)));
+      Touch<D> c{nrm, overlap, li, lj, v_rel, {ri * rj / sum, mi * mj / (mi + mj)}};
+      if constexpr (Rolling) {
+        c.w_rel = wi - p_.w[j];
+        c.i_eff = 1 / (1 / (1 / p_.inv_inertia[i] + mi * ri * ri) + 1 / (1 / p_.inv_inertia[j] + mj * rj * rj));
+      }
+      const Response<D> r =
+          respond<Law, Rolling>(law, c, mat_(mati, p_.material[j]), h, Rolling ? &pairs_.roll[k] : nullptr, dt);
+      fi += r.force;
+      ti += r.torque_i;
+      if (j >= lo && j < hi) {
+        p_.f[j] -= r.force;
+        p_.t[j] += r.torque_j;
+      } else {
+        deferred.push_back({j, -r.force, r.torque_j});
+      }
+      sc.note(overlap / std::min(ri, rj), i, {PartnerKind::Particle, j});
+    }
+    p_.f[i] += fi;
+    p_.t[i] += ti;
+  }
+  wall_contacts<Law, Rolling>(law, lo, hi, sc);
+  if (bodies_) body_contacts<Law, Rolling>(law, lo, hi, sc);
+}
+
+// Flat domain walls: m* = m (Eq. 36 with an infinite wall mass).
+template <int D>
+template <class Law, bool Rolling>
+void DemSolver<D>::wall_contacts(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const FlatWall& wall = walls_[w];
+    auto& store = walls_c_[w];
+    Vec<D> nrm = Vec<D>::zero();
+    nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
+      const double ri = p_.radius[i];
+      const double overlap = ri - gap;
+      auto& h = store.hist[i];
+      if (overlap <= 0.0) {
+        if (h.radius != 0.0) h.radius = 0.0;
+        continue;
+      }
+      const double li = ri - 0.5 * overlap;
+      Touch<D> c{nrm, overlap, li, 0.0, p_.v[i] + spin_cross(p_.w[i], nrm * li), {ri, p_.mass[i]}};
+      if constexpr (Rolling) {
+        c.w_rel = p_.w[i];
+        c.i_eff = 1 / p_.inv_inertia[i] + p_.mass[i] * ri * ri;
+      }
+      const Response<D> r = respond<Law, Rolling>(law, c, mat_(p_.material[i], wall_material_), h,
+                                                  Rolling ? &store.roll[i] : nullptr, run_.dt);
+      p_.f[i] += r.force;
+      p_.t[i] += r.torque_i;
+      sc.note(overlap / ri, i, {PartnerKind::Wall, static_cast<std::uint32_t>(w)});
+    }
+  }
+}
+
+// Particle-body contacts: the law with the body's material, m* = m_i (a
+// body far heavier than a particle, or driven), at the body's surface
+// velocity at the contact point.
+template <int D>
+template <class Law, bool Rolling>
+void DemSolver<D>::body_contacts(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc) {
   for (std::size_t b = 0; b < body_cand_.size(); ++b) {
     RigidBody<D>& body = (*bodies_)[b];
-    auto& bh = body_hist_[b];
+    auto& store = bodies_c_[b];
     Vec<D> fb = Vec<D>::zero();
     Spin<D> tb = spin_zero<D>();
     const auto& cand = body_cand_[b];
@@ -137,26 +281,45 @@ void DemSolver<D>::body_contacts(std::uint32_t lo, std::uint32_t hi, int tid, do
       const double gap = body.distance(y, &n);
       const double ri = p_.radius[i];
       const double overlap = ri - gap;
+      auto& h = store.hist[i];
       if (overlap <= 0.0) {
-        if (bh[i].radius != 0.0) bh[i].radius = 0.0;
+        if (h.radius != 0.0) h.radius = 0.0;
         continue;
       }
       const Vec<D> nrm = -n;  // from the particle towards the body
       const double li = ri - 0.5 * overlap;
       const Vec<D> xc = y + nrm * li;
-      const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li) - body.point_velocity(xc);
-      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
-                                                       mat_(p_.material[i], body.material()), bh[i], dt);
-      p_.f[i] += F.on_i;
-      p_.t[i] += cross(nrm, F.tangential) * li;
-      fb -= F.on_i;
-      tb += cross(xc - body.center(), -F.on_i);
-      const double ratio = overlap / ri;
-      if (ratio > worst) { worst = ratio; wi = i; wj = -1000 - static_cast<std::int64_t>(b); }
+      Touch<D> c{nrm, overlap, li, 0.0, p_.v[i] + spin_cross(p_.w[i], nrm * li) - body.point_velocity(xc),
+                 {ri, p_.mass[i]}};
+      if constexpr (Rolling) {
+        c.w_rel = p_.w[i] - body.angular_velocity();
+        c.i_eff = 1 / p_.inv_inertia[i] + p_.mass[i] * ri * ri;
+      }
+      const Response<D> r = respond<Law, Rolling>(law, c, mat_(p_.material[i], body.material()), h,
+                                                  Rolling ? &store.roll[i] : nullptr, run_.dt);
+      p_.f[i] += r.force;
+      p_.t[i] += r.torque_i;
+      fb -= r.force;
+      tb += cross(xc - body.center(), -r.force);
+      if constexpr (Rolling) tb -= r.rolling;
+      sc.note(overlap / ri, i, {PartnerKind::Body, static_cast<std::uint32_t>(b)});
     }
     sc.body_f[b] = fb;
     sc.body_t[b] = tb;
   }
+}
+
+template <int D>
+void DemSolver<D>::forces_range(std::uint32_t lo, std::uint32_t hi, int tid) {
+  ThreadScratch& sc = scratch_[tid];
+  sc.worst = 0;
+  std::visit(
+      [&](const auto& law) {  // the law and the rolling switch resolved once per force evaluation
+        using Law = std::decay_t<decltype(law)>;
+        if (rolling_) forces_range<Law, true>(law, lo, hi, sc);
+        else forces_range<Law, false>(law, lo, hi, sc);
+      },
+      s_.contact_model);
 }
 
 template <int D>
@@ -173,116 +336,6 @@ void DemSolver<D>::sum_body_forces(int nthreads) {
   }
 }
 
-// Contact history survives rebuilds: each active contact is found again in
-// the new list by the ids of its particles (its orientation may flip).
-template <int D>
-void DemSolver<D>::transfer_history(const std::vector<std::uint32_t>& old_offset,
-                                    const std::vector<std::uint32_t>& old_partner,
-                                    const std::vector<contact::TangentialHistory<D>>& old_hist,
-                                    const std::vector<std::int64_t>& old_id) {
-  auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
-    for (std::uint32_t k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k)
-      if (nl_.partner[k] == b) return k;
-    return -1;
-  };
-  const std::size_t n_old = old_offset.size() - 1;
-  for (std::size_t i = 0; i < n_old; ++i) {
-    for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k) {
-      const auto& h = old_hist[k];
-      if (h.radius <= 0.0) continue;
-      const std::uint32_t a = index_of_id_[old_id[i]], b = index_of_id_[old_id[old_partner[k]]];
-      if (std::int64_t q = find(a, b); q >= 0) {
-        hist_[q] = h;
-      } else if ((q = find(b, a)) >= 0) {
-        hist_[q] = {-h.force, h.radius};  // stored as the force on the first particle
-      }
-    }
-  }
-}
-
-template <int D>
-void DemSolver<D>::forces_range(std::uint32_t lo, std::uint32_t hi, int tid) {
-  const double dt = s_.dt;
-  const bool has_ext = !f_ext_.empty();
-  ThreadScratch& sc = scratch_[tid];
-  auto& deferred = sc.deferred;
-  deferred.clear();
-  // Eq. 1: gravity and external (fluid) forces; only this thread writes
-  // directly into its own range.
-  for (std::uint32_t i = lo; i < hi; ++i) {
-    p_.f[i] = g_ * p_.mass[i];
-    if (has_ext) p_.f[i] += f_ext_[i];
-    p_.t[i] = spin_zero<D>();
-  }
-  double my_worst = 0;
-  std::int64_t wi = -1, wj = -1;
-  for (std::uint32_t i = lo; i < hi; ++i) {
-    const Vec<D> xi = p_.x[i], vi = p_.v[i];
-    const Spin<D> wi_ = p_.w[i];
-    const double ri = p_.radius[i], mi = p_.mass[i];
-    const int mati = p_.material[i];
-    Vec<D> fi = Vec<D>::zero();
-    Spin<D> ti = spin_zero<D>();
-    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl_.partner[k];
-      const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - xi;
-      const double r2 = dot(d, d), rj = p_.radius[j], sum = ri + rj;
-      if (r2 >= sum * sum) {
-        if (hist_[k].radius != 0.0) hist_[k].radius = 0.0;
-        continue;
-      }
-      const double inv_r = 1.0 / std::sqrt(r2), mj = p_.mass[j];
-      const double overlap = sum - r2 * inv_r;
-      const Vec<D> nrm = d * inv_r;
-      const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
-      const Vec<D> v_rel = (vi + spin_cross(wi_, nrm * li)) - (p_.v[j] + spin_cross(p_.w[j], nrm * (-lj)));
-      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri * rj / sum, mi * mj / (mi + mj)},
-                                                       mat_(mati, p_.material[j]), hist_[k], dt);
-      const auto tn = cross(nrm, F.tangential);
-      fi += F.on_i;
-      ti += tn * li;
-      if (j >= lo && j < hi) {
-        p_.f[j] -= F.on_i;
-        p_.t[j] += tn * lj;
-      } else {
-        deferred.push_back({j, -F.on_i, tn * lj});
-      }
-      const double ratio = overlap / std::min(ri, rj);
-      if (ratio > my_worst) { my_worst = ratio; wi = i; wj = j; }
-    }
-    p_.f[i] += fi;
-    p_.t[i] += ti;
-  }
-  // Flat domain walls: m* = m (Eq. 36 with an infinite wall mass).
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const FlatWall& wall = walls_[w];
-    auto& wh = wall_hist_[w];
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
-      const double ri = p_.radius[i];
-      const double overlap = ri - gap;
-      if (overlap <= 0.0) {
-        if (wh[i].radius != 0.0) wh[i].radius = 0.0;
-        continue;
-      }
-      Vec<D> nrm = Vec<D>::zero();
-      nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
-      const double li = ri - 0.5 * overlap;
-      const Vec<D> v_rel = p_.v[i] + spin_cross(p_.w[i], nrm * li);
-      const contact::Force<D> F = contact::evaluate<D>({nrm, overlap, v_rel}, {ri, p_.mass[i]},
-                                                       mat_(p_.material[i], wall_material_), wh[i], dt);
-      p_.f[i] += F.on_i;
-      p_.t[i] += cross(nrm, F.tangential) * li;
-      const double ratio = overlap / ri;
-      if (ratio > my_worst) { my_worst = ratio; wi = i; wj = -1 - static_cast<std::int64_t>(w); }
-    }
-  }
-  if (bodies_) body_contacts(lo, hi, tid, my_worst, wi, wj);
-  sc.worst = my_worst;
-  sc.worst_i = wi;
-  sc.worst_j = wj;
-}
-
 template <int D>
 void DemSolver<D>::apply_deferred(std::uint32_t lo, std::uint32_t hi, int nthreads) {
   for (int t = 0; t < nthreads; ++t)
@@ -296,49 +349,51 @@ void DemSolver<D>::apply_deferred(std::uint32_t lo, std::uint32_t hi, int nthrea
 template <int D>
 void DemSolver<D>::compute_forces() {
   const auto t0 = Clock::now();
-  const std::size_t n = p_.size();
-  const int nth = std::max(1, s_.threads);
-#pragma omp parallel num_threads(nth) if (nth > 1)
-  {
-    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-    const auto lo = static_cast<std::uint32_t>(n * tid / nt), hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
-    forces_range(lo, hi, tid);
+  const int nth = std::max(1, run_.threads);
+  if (nth == 1) {
+    forces_range(0, static_cast<std::uint32_t>(p_.size()), 0);
+  } else {
+#pragma omp parallel num_threads(nth)
+    {
+      const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+      const std::uint32_t lo = split_[tid], hi = split_[tid + 1];
+      forces_range(lo, hi, tid);
 #pragma omp barrier
-    apply_deferred(lo, hi, nt);
+      apply_deferred(lo, hi, nt);
+    }
   }
-  finish_overlap(nth);
-  sum_body_forces(nth);
+  finish_step(nth);
   tm_.contacts += seconds_since(t0);
 }
 
+// The worst overlap of the evaluation and the bodies' contact forces.
 template <int D>
-void DemSolver<D>::finish_overlap(int nth) {
+void DemSolver<D>::finish_step(int nth) {
   max_overlap_ = 0;
   for (int t = 0; t < nth; ++t)
     if (scratch_[t].worst > max_overlap_) {
       max_overlap_ = scratch_[t].worst;
-      worst_pair_[0] = scratch_[t].worst_i;
-      worst_pair_[1] = scratch_[t].worst_j;
+      worst_i_ = scratch_[t].worst_i;
+      worst_with_ = scratch_[t].worst_with;
     }
+  sum_body_forces(nth);
 }
 
-// One velocity-Verlet step in one parallel region: each thread owns a
-// contiguous (cell-sorted) range of particles for the kicks, the drift and
-// the forces; barriers only where a thread reads another's particles.
+// One velocity-Verlet step: each thread owns a contiguous (cell-sorted)
+// range of particles for the kicks, the drift and the forces; barriers only
+// where a thread reads another's particles. One thread runs it inline,
+// with no parallel region at all (small scenes pay no thread hand-off).
 template <int D>
 void DemSolver<D>::step() {
-  const double dt = s_.dt, h = 0.5 * dt;
-  const std::size_t n = p_.size();
-  const int nth = std::max(1, s_.threads);
+  const double dt = run_.dt, h = 0.5 * dt;
+  const int nth = std::max(1, run_.threads);
   bool rebuilt = false;
   double t_rebuild = 0;
   const auto t0 = Clock::now();
-#pragma omp parallel num_threads(nth) if (nth > 1)
-  {
-    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-    const auto lo = static_cast<std::uint32_t>(n * tid / nt), hi = static_cast<std::uint32_t>(n * (tid + 1) / nt);
+  auto body = [&](int tid, int nt) {
     ThreadScratch& sc = scratch_[tid];
     // First half kick and drift; the displacement since the last build.
+    std::uint32_t lo = split_[tid], hi = split_[tid + 1];
     const auto& xb = nl_.build_positions();
     double disp2 = 0;
     for (std::uint32_t i = lo; i < hi; ++i) {
@@ -351,9 +406,7 @@ void DemSolver<D>::step() {
     sc.max_disp2 = disp2;
     Clock::time_point t_drift, t_forces;
     if (tid == 0) t_drift = Clock::now();
-#pragma omp barrier
-#pragma omp single
-    {
+    auto once = [&] {
       double m = 0;
       for (int t = 0; t < nt; ++t) m = std::max(m, scratch_[t].max_disp2);
       if (m > 0.25 * nl_.skin() * nl_.skin()) {
@@ -368,10 +421,21 @@ void DemSolver<D>::step() {
         t_rebuild = seconds_since(tr);
         tm_.neighbor += t_rebuild;
       }
-    }  // implicit barrier
-    forces_range(lo, hi, tid);
+    };
+    if (nt == 1) {
+      once();
+    } else {
 #pragma omp barrier
-    apply_deferred(lo, hi, nt);
+#pragma omp single
+      once();  // implicit barrier
+    }
+    lo = split_[tid];  // a rebuild re-sorts and re-splits
+    hi = split_[tid + 1];
+    forces_range(lo, hi, tid);
+    if (nt > 1) {
+#pragma omp barrier
+      apply_deferred(lo, hi, nt);
+    }
     if (tid == 0) t_forces = Clock::now();
     // Second half kick; a cheap sum that is non-finite if anything is.
     double check = 0;
@@ -387,14 +451,19 @@ void DemSolver<D>::step() {
       tm_.integration += drift + std::chrono::duration<double>(Clock::now() - t_forces).count();
       tm_.contacts += forces;
     }
+  };
+  if (nth == 1) {
+    body(0, 1);
+  } else {
+#pragma omp parallel num_threads(nth)
+    body(omp_get_thread_num(), omp_get_num_threads());
   }
   if (rebuilt) tm_.contacts -= t_rebuild;
-  finish_overlap(nth);
-  sum_body_forces(nth);
+  finish_step(nth);
   double check = 0;
   for (int t = 0; t < nth; ++t) check += scratch_[t].check;
   ++steps_;
-  if (!std::isfinite(check) || max_overlap_ > s_.max_overlap) check_state();
+  if (!std::isfinite(check) || max_overlap_ > max_overlap_limit_) check_state();
 }
 
 // Says where the state went wrong; called only once it has.
@@ -410,28 +479,60 @@ void DemSolver<D>::check_state() const {
       throw RunError(m.str());
     }
   }
-  if (max_overlap_ > s_.max_overlap) {
-    m << "overlap of " << max_overlap_ << " of the smaller radius between particle id " << p_.id[worst_pair_[0]];
-    if (worst_pair_[1] >= 0)
-      m << " and particle id " << p_.id[worst_pair_[1]];
-    else if (worst_pair_[1] <= -1000)
-      m << " and body " << (*bodies_)[-1000 - worst_pair_[1]].name();
-    else
-      m << " and domain wall " << (-1 - worst_pair_[1]);
-    m << " at DEM step " << steps_ << " (limit [dem] max_overlap = " << s_.max_overlap
+  if (max_overlap_ > max_overlap_limit_) {
+    m << "overlap of " << max_overlap_ << " of the smaller radius between particle id " << p_.id[worst_i_];
+    switch (worst_with_.kind) {
+      case PartnerKind::Particle: m << " and particle id " << p_.id[worst_with_.index]; break;
+      case PartnerKind::Wall: m << " and domain wall " << worst_with_.index; break;
+      case PartnerKind::Body: m << " and body " << (*bodies_)[worst_with_.index].name(); break;
+    }
+    m << " at DEM step " << steps_ << " (limit [dem] max_overlap = " << max_overlap_limit_
       << "); likely cause: impact speeds too high for the time step, or particles created overlapping";
     throw RunError(m.str());
+  }
+}
+
+// ---- counters --------------------------------------------------------------
+
+template <int D>
+template <typename F>
+void DemSolver<D>::for_each_contact(F&& f) const {
+  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+    const double ri = p_.radius[i], mi = p_.mass[i];
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_.partner[k];
+      const Vec<D> d = p_.x[j] + nl_.image_shift(nl_.shift[k]) - p_.x[i];
+      const double sum = ri + p_.radius[j], r = norm(d);
+      if (r >= sum) continue;
+      f(i, Partner{PartnerKind::Particle, j}, sum - r,
+        contact::PairMass{ri * p_.radius[j] / sum, mi * p_.mass[j] / (mi + p_.mass[j])},
+        mat_(p_.material[i], p_.material[j]), pairs_.hist[k], rolling_ ? &pairs_.roll[k] : nullptr);
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const FlatWall& wall = walls_[w];
+      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
+      if (ri - gap <= 0) continue;
+      f(i, Partner{PartnerKind::Wall, static_cast<std::uint32_t>(w)}, ri - gap, contact::PairMass{ri, mi},
+        mat_(p_.material[i], wall_material_), walls_c_[w].hist[i], rolling_ ? &walls_c_[w].roll[i] : nullptr);
+    }
+    for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b) {
+      const RigidBody<D>& body = (*bodies_)[b];
+      const double gap = body.distance(frame_.image_of(body, p_.x[i]), nullptr);
+      if (ri - gap <= 0) continue;
+      f(i, Partner{PartnerKind::Body, static_cast<std::uint32_t>(b)}, ri - gap, contact::PairMass{ri, mi},
+        mat_(p_.material[i], body.material()), bodies_c_[b].hist[i], rolling_ ? &bodies_c_[b].roll[i] : nullptr);
+    }
   }
 }
 
 template <int D>
 std::size_t DemSolver<D>::active_contacts() const {
   std::size_t c = 0;
-  for (const auto& h : hist_) c += h.radius > 0;
-  for (const auto& wh : wall_hist_)
-    for (const auto& h : wh) c += h.radius > 0;
-  for (const auto& bh : body_hist_)
-    for (const auto& h : bh) c += h.radius > 0;
+  for (const auto& h : pairs_.hist) c += h.radius > 0;
+  for (const auto& w : walls_c_)
+    for (const auto& h : w.hist) c += h.radius > 0;
+  for (const auto& b : bodies_c_)
+    for (const auto& h : b.hist) c += h.radius > 0;
   return c;
 }
 
@@ -451,14 +552,14 @@ std::vector<int> DemSolver<D>::coordination_numbers() const {
   std::vector<int> z(p_.size(), 0);
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k)
-      if (hist_[k].radius > 0) {
+      if (pairs_.hist[k].radius > 0) {
         ++z[i];
         ++z[nl_.partner[k]];
       }
-  for (const auto& wh : wall_hist_)
-    for (std::size_t i = 0; i < wh.size(); ++i) z[i] += wh[i].radius > 0;
-  for (const auto& bh : body_hist_)
-    for (std::size_t i = 0; i < bh.size(); ++i) z[i] += bh[i].radius > 0;
+  for (const auto& w : walls_c_)
+    for (std::size_t i = 0; i < w.hist.size(); ++i) z[i] += w.hist[i].radius > 0;
+  for (const auto& b : bodies_c_)
+    for (std::size_t i = 0; i < b.hist.size(); ++i) z[i] += b.hist[i].radius > 0;
   return z;
 }
 
@@ -472,28 +573,16 @@ double DemSolver<D>::kinetic_energy() const {
 
 template <int D>
 double DemSolver<D>::elastic_energy() const {
-  // Hertz: U = 8/15 E* sqrt(R*) d^2.5 (= 2/5 F d); Mindlin: |F_t|^2 / (2 K_t).
   double e = 0;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl_.partner[k];
-      const Vec<D> d = p_.x[j] + nl_.shift_of(nl_.shift[k]) - p_.x[i];
-      const double sum = p_.radius[i] + p_.radius[j], r = norm(d);
-      if (r >= sum) continue;
-      const PairProps& pp = mat_(p_.material[i], p_.material[j]);
-      const double reff = p_.radius[i] * p_.radius[j] / sum, ov = sum - r;
-      e += 8.0 / 15.0 * pp.e_star * std::sqrt(reff) * std::pow(ov, 2.5);
-      if (hist_[k].radius > 0) e += dot(hist_[k].force, hist_[k].force) / (2 * 8 * pp.g_star * hist_[k].radius);
-    }
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const FlatWall& wall = walls_[w];
-      const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
-      const double ov = p_.radius[i] - gap;
-      if (ov <= 0) continue;
-      const PairProps& pp = mat_(p_.material[i], wall_material_);
-      e += 8.0 / 15.0 * pp.e_star * std::sqrt(p_.radius[i]) * std::pow(ov, 2.5);
-    }
-  }
+  std::visit(
+      [&](const auto& law) {
+        for_each_contact([&](std::uint32_t, Partner, double overlap, const contact::PairMass& pm, const PairProps& pp,
+                             const contact::TangentialHistory<D>& h, const Spin<D>* roll) {
+          e += law.energy(overlap, pm, pp, h);
+          if (roll && pp.rolling_friction > 0) e += rolling_energy<D>(law, overlap, pm, pp, *roll);
+        });
+      },
+      s_.contact_model);
   return e;
 }
 

@@ -9,18 +9,20 @@
 namespace ibdem {
 
 namespace {
-// Every particle field with its checkpoint name (P: Particles<D>, const or not).
-template <typename P, typename F>
-void for_each_field(P& p, F&& f) {
-  f("x", p.x); f("v", p.v); f("f", p.f); f("w", p.w); f("t", p.t);
-  f("radius", p.radius); f("mass", p.mass); f("inv_mass", p.inv_mass); f("inv_inertia", p.inv_inertia);
-  f("material", p.material); f("band", p.band); f("id", p.id);
+
+template <int D>
+void save_store(StateWriter& w, const std::string& at, const ContactStore<D>& c) {
+  w.array(at + "history", c.hist);
+  if (!c.roll.empty()) w.array(at + "rolling", c.roll);
 }
 
 template <int D>
-void particles_io(StateWriter& w, const Particles<D>& p) {
-  for_each_field(p, [&](const char* name, const auto& a) { w.array(std::string("dem/particles/") + name, a); });
+void load_store(const StateReader& r, const std::string& at, ContactStore<D>& c, std::size_t n, bool rolling) {
+  r.array(at + "history", c.hist, n);
+  c.roll.clear();
+  if (rolling) r.array(at + "rolling", c.roll, n);
 }
+
 }  // namespace
 
 template <int D>
@@ -29,25 +31,27 @@ void load_particles(const StateReader& r, Particles<D>& p) {
   r.array("dem/particles/id", ids);
   const std::size_t n = ids.size();
   p.resize(n);
-  for_each_field(p, [&](const char* name, auto& a) { r.array(std::string("dem/particles/") + name, a, n); });
+  Particles<D>::for_each_field(
+      p, [&](const ParticleField& f, auto& a) { r.array(std::string("dem/particles/") + f.name, a, n); });
   for (std::size_t i = 0; i < n; ++i)
     if (p.id[i] < 0 || static_cast<std::size_t>(p.id[i]) >= n) r.fail("dem/particles/id holds an id out of range");
 }
 
 template <int D>
 void DemSolver<D>::save_state(StateWriter& w) const {
-  particles_io(w, p_);
+  Particles<D>::for_each_field(
+      p_, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));
   w.array("dem/neighbor/offset", nl_.offset);
   w.array("dem/neighbor/partner", nl_.partner);
   w.array("dem/neighbor/shift", nl_.shift);
   w.array("dem/neighbor/build_positions", nl_.build_positions());
   w.integer("dem/neighbor/builds", nl_.builds());
-  w.array("dem/history/pairs", hist_);
-  for (std::size_t k = 0; k < wall_hist_.size(); ++k) w.array("dem/history/wall_" + std::to_string(k), wall_hist_[k]);
-  for (std::size_t b = 0; b < body_hist_.size(); ++b) {
+  save_store(w, "dem/contacts/pairs/", pairs_);
+  for (std::size_t k = 0; k < walls_c_.size(); ++k) save_store(w, "dem/contacts/wall_" + std::to_string(k) + "/", walls_c_[k]);
+  for (std::size_t b = 0; b < bodies_c_.size(); ++b) {
     const std::string at = "dem/bodies/" + std::to_string(b) + "/";
-    w.array(at + "history", body_hist_[b]);
+    save_store(w, at, bodies_c_[b]);
     w.array(at + "candidates", body_cand_[b]);
   }
   w.array("dem/bodies/search_position", body_cand_pos_);
@@ -72,22 +76,23 @@ void DemSolver<D>::load_state(const StateReader& r) {
   std::vector<Vec<D>> xb;
   r.array("dem/neighbor/build_positions", xb, n);
   nl_.restore(std::move(xb), static_cast<int>(r.integer("dem/neighbor/builds")));
-  r.array("dem/history/pairs", hist_, nl_.partner.size());
-  for (std::size_t k = 0; k < wall_hist_.size(); ++k)
-    r.array("dem/history/wall_" + std::to_string(k), wall_hist_[k], n);
-  for (std::size_t b = 0; b < body_hist_.size(); ++b) {
+  load_store(r, "dem/contacts/pairs/", pairs_, nl_.partner.size(), rolling_);
+  for (std::size_t k = 0; k < walls_c_.size(); ++k)
+    load_store(r, "dem/contacts/wall_" + std::to_string(k) + "/", walls_c_[k], n, rolling_);
+  for (std::size_t b = 0; b < bodies_c_.size(); ++b) {
     const std::string at = "dem/bodies/" + std::to_string(b) + "/";
-    r.array(at + "history", body_hist_[b], n);
+    load_store(r, at, bodies_c_[b], n, rolling_);
     r.array(at + "candidates", body_cand_[b]);
     for (auto i : body_cand_[b])
       if (i >= n) r.fail(at + "candidates holds a particle out of range");
   }
-  r.array("dem/bodies/search_position", body_cand_pos_, body_hist_.size());
-  r.array("dem/bodies/search_rotation", body_cand_angle_, body_hist_.size());
+  r.array("dem/bodies/search_position", body_cand_pos_, bodies_c_.size());
+  r.array("dem/bodies/search_rotation", body_cand_angle_, bodies_c_.size());
   r.array("dem/external_force", f_ext_);
   if (!f_ext_.empty() && f_ext_.size() != n) r.fail("dem/external_force does not match the particle count");
   index_of_id_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
+  split_work();
 }
 
 template void load_particles<2>(const StateReader&, Particles<2>&);

@@ -17,6 +17,8 @@ void NeighborList<D>::configure(const Box& box, double max_radius, double skin, 
     nc_[k] = 1;
     len_[k] = box.length(k);
   }
+  for (unsigned code = 0; code < shifts_.size(); ++code)
+    for (int k = 0; k < D; ++k) shifts_[code][k] = (static_cast<int>((code >> (2 * k)) & 3u) - 1) * len_[k];
   // Cells no smaller than the cut-off; a sparse box gets larger cells so
   // that the cell count stays near the particle count.
   double cell = cell_;

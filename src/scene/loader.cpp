@@ -87,6 +87,9 @@ class Loader {
     return s;
   }
 
+ // [dem] from an empty table: the schema's defaults.
+  void defaults_dem(Scene& s) { read_dem(toml::table{}, s); }
+
  private:
   const toml::table& need_table(const toml::table& root, const char* name) {
     const toml::node* n = root.get(name);
@@ -195,8 +198,11 @@ class Loader {
       c.a = material(r, "pair", pair[0], s);
       c.b = material(r, "pair", pair[1], s);
       if (s.contact(c.a, c.b)) r.fail("pair", "this pair already has a [[contacts]] entry");
-      c.friction = r.number("friction");
-      c.damping = r.number("damping");
+      c.params.friction = r.number("friction");
+      c.params.damping = r.number("damping");
+      c.params.rolling_friction = r.number("rolling_friction");
+      if (auto k = r.number_opt("normal_stiffness")) c.params.normal_stiffness = *k;
+      contact_stiffness_given_.push_back(r.has("normal_stiffness"));
       s.contacts.push_back(c);
       contact_lines_.push_back(r.line());
       out.push_back(std::move(o));
@@ -296,6 +302,19 @@ class Loader {
     s.dem.settle_speed = r.number("settle_speed");
     s.dem.settle_max_time = r.number("settle_max_time");
     s.dem.max_overlap = r.number("max_overlap");
+    s.dem.contact_model = contact::find_contact_law(r.string("contact_model"))->model;  // the schema lists the table
+    // The linear law needs every pair's stiffness; Hertz-Mindlin takes it from the materials.
+    const bool hooke = std::holds_alternative<contact::Hooke>(s.dem.contact_model);
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const std::string pair = "[[contacts]] #" + std::to_string(k + 1) + " (\"" + s.materials[s.contacts[k].a].name +
+                               "\", \"" + s.materials[s.contacts[k].b].name + "\")";
+      if (hooke && !contact_stiffness_given_[k])
+        throw InputError(at(file_, contact_lines_[k]) + pair + ": [dem] contact_model = \"hooke\" needs "
+                         "normal_stiffness = k_n (N/m) for every pair");
+      if (!hooke && contact_stiffness_given_[k])
+        throw InputError(at(file_, contact_lines_[k]) + pair + ": normal_stiffness applies only to [dem] "
+                         "contact_model = \"hooke\"; remove it (Hertz-Mindlin takes its stiffness from the materials)");
+    }
   }
 
   void read_gas(const toml::table& root, Scene& s) {
@@ -561,6 +580,7 @@ class Loader {
   std::optional<std::string> wall_material_;
   int wall_line_ = 0;
   std::vector<int> contact_lines_;
+  std::vector<bool> contact_stiffness_given_;
 };
 
 // --set KEY=VALUE (interface.md "Command line"): the TOML value VALUE put at
@@ -656,6 +676,12 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
 }
 
 }  // namespace
+
+DemSettings dem_defaults() {
+  Scene s;
+  Loader("(defaults)").defaults_dem(s);
+  return s.dem;
+}
 
 Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   toml::table root;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
+#include "ibdem/dem/contact/contact_law.hpp"
 
 namespace ibdem::schema {
 
@@ -103,6 +104,10 @@ std::vector<TableSpec> build() {
       {"pair", T::StringArray, "-", "", any, {}, "the two materials, e.g. [\"glass\", \"steel\"]"},
       {"friction", T::Number, "-", "", non_negative, {}, "Coulomb friction coefficient mu"},
       {"damping", T::Number, "-", "0.0", {0.0, 1.0, false, true}, {}, "damping coefficient beta of Eqs. 34-35"},
+      {"rolling_friction", T::Number, "-", "0.0", non_negative, {},
+       "rolling resistance mu_r (Ai et al. 2011 elastic-plastic spring-dashpot: torque up to mu_r R* F_n); 0 = none"},
+      {"normal_stiffness", T::Number, "N/m", "none", positive, {},
+       "normal spring k_n of [dem] contact_model = \"hooke\" (required there, refused otherwise)"},
   }});
 
   s.push_back({"particles[]", "One particle species: inserted at random, or read from a file.", {
@@ -132,6 +137,8 @@ std::vector<TableSpec> build() {
       {"settle_speed", T::Number, "m/s", "0.005", positive, {}, "settling ends when the rms particle speed falls below this"},
       {"settle_max_time", T::Number, "s", "0.5", positive, {}, "settling stops (with a warning) after this simulated time"},
       {"max_overlap", T::Number, "-", "0.1", {0.0, 1.0, true, false}, {}, "the run stops if an overlap exceeds this fraction of the smaller radius"},
+      {"contact_model", T::String, "-", "\"hertz_mindlin\"", any, table_names(contact::contact_laws()),
+       "contact law of every particle contact (Eqs. 34-36 for the paper's)", "", {}, table_help(contact::contact_laws())},
   }});
 
   s.push_back({"gas", "The gas (Eqs. 3-12, 18-22); absent: vacuum.", {

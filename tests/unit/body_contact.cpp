@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "dem_fixture.hpp"
+#include "ibdem/scene/loader.hpp"
 #include "ibdem/dem/dem_solver.hpp"
 
 using namespace ibdem;
@@ -25,14 +26,15 @@ TEST_CASE("a fixed body's flat face acts exactly as a domain wall", "[ibm][dem]"
   auto make = [&](bool with_body, std::vector<RigidBody<3>>& bodies) {
     Particles<3> p;
     p.add({{0.01, 1.5 * r, 0.01}}, {{0.3, -2.0, 0.1}}, {{5, 0, 20}}, r, kSteel.density, 0, 0);
-    DemSettings ds;
-    ds.dt = steel_step(r);
-    ds.skin = 0.3 * r;
+    DemSettings ds = dem_defaults();
+    DemRun ds_run;
+    ds_run.dt = steel_step(r);
+    ds_run.skin = 0.3 * r;
     std::vector<FlatWall> walls;
     if (!with_body) walls.push_back({1, -1, 0.0});
     Box box = test::box3(-0.02, 0.04);
     auto dem = std::make_unique<DemSolver<3>>(std::move(p), test::two_materials(kSteel, kSteel, 0.3, 0.2), box, walls, 1,
-                                              Vec<3>{{0, -9.81, 0}}, ds);
+                                              Vec<3>{{0, -9.81, 0}}, ds, ds_run);
     if (with_body) {
       bodies.emplace_back("slab", std::shared_ptr<const SolidShape>(make_box({{0.02, 0.005, 0.02}})), BodyMotion{}, 1,
                           Vec<3>{{0.01, -0.005, 0.01}}, 1.0);
@@ -76,14 +78,15 @@ TEST_CASE("fast particles never enter a thin moving plate", "[ibm][dem]") {
       p.add({{side * (3e-3 + 0.3e-3 * (k % 3)), y}}, {{-side * 10.0, 0.4 * (k % 5 - 2)}}, 0.0, r, kSteel.density, 0,
             id++);
     }
-  DemSettings ds;
-  ds.dt = steel_step(r);
-  ds.skin = 0.3 * r;
+  DemSettings ds = dem_defaults();
+  DemRun ds_run;
+  ds_run.dt = steel_step(r);
+  ds_run.skin = 0.3 * r;
   Box box;
   box.lower = {-0.01, -0.01, 0};
   box.upper = {0.01, 0.01, 0};
   DemSolver<2> dem(std::move(p), test::two_materials(kSteel, kSteel, 0.3, 0.1), box,
-                   {{0, -1, -0.01}, {0, 1, 0.01}, {1, -1, -0.01}, {1, 1, 0.01}}, 1, Vec<2>::zero(), ds);
+                   {{0, -1, -0.01}, {0, 1, 0.01}, {1, -1, -0.01}, {1, 1, 0.01}}, 1, Vec<2>::zero(), ds, ds_run);
   BodyMotion m;
   m.kind = BodyMotion::Kind::Sinusoidal;
   m.direction = {{1, 0, 0}};
@@ -96,10 +99,10 @@ TEST_CASE("fast particles never enter a thin moving plate", "[ibm][dem]") {
   for (std::size_t i = 0; i < side.size(); ++i) side[dem.particles().id[i]] = dem.particles().x[i][0] < 0 ? -1 : 1;
   double min_gap = 1e300, max_ratio = 0;
   int crossed = 0;
-  const long steps = std::lround(2e-3 / ds.dt);  // one period of the plate, both volleys hit it
+  const long steps = std::lround(2e-3 / ds_run.dt);  // one period of the plate, both volleys hit it
   long contacts = 0;
   for (long k = 1; k <= steps; ++k) {
-    bodies[0].set_time(k * ds.dt);
+    bodies[0].set_time(k * ds_run.dt);
     dem.step();
     const auto& q = dem.particles();
     for (std::size_t i = 0; i < q.size(); ++i) {

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "dem_fixture.hpp"
+#include "ibdem/scene/loader.hpp"
 
 using namespace ibdem;
 
@@ -19,11 +20,12 @@ TEST_CASE("contact force sums balance the weight of a column at rest; coordinati
   p.add({{1e-3, 1e-3, r}}, Vec<3>::zero(), spin_zero<3>(), r, glass.density, 0, 0);
   p.add({{1e-3, 1e-3, 3 * r}}, Vec<3>::zero(), spin_zero<3>(), r, glass.density, 0, 1);
   p.add({{1.5e-3, 1.5e-3, 1.5e-3}}, Vec<3>::zero(), spin_zero<3>(), r, glass.density, 0, 2);  // in free flight throughout
-  DemSettings ds;
-  ds.dt = 2e-8;
-  ds.skin = 0.3 * r;
+  DemSettings ds = dem_defaults();
+  DemRun ds_run;
+  ds_run.dt = 2e-8;
+  ds_run.skin = 0.3 * r;
   auto dem = std::make_unique<DemSolver<3>>(std::move(p), test::two_materials(glass, glass, 0.3, 0.5), test::box3(0, 2e-3),
-                                            std::vector<FlatWall>{{2, -1, 0.0}}, 1, Vec<3>{{0, 0, -g}}, ds);
+                                            std::vector<FlatWall>{{2, -1, 0.0}}, 1, Vec<3>{{0, 0, -g}}, ds, ds_run);
   for (int k = 0; k < 500000; ++k) dem->step();  // 10 ms: the free sphere falls 0.5 mm
   const auto& q = dem->particles();
   const auto fc = dem->contact_force_sum();

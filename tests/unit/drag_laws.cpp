@@ -5,13 +5,12 @@
 // scene reference listing the same laws.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/scene/schema.hpp"
+#include "test_files.hpp"
 
 using namespace ibdem;
 
@@ -89,12 +88,8 @@ TEST_CASE("the drag table, the schema and the scene reference list the same laws
   const schema::Key* k = schema::table("gas").find("drag");
   REQUIRE(k != nullptr);
   std::set<std::string> names;
-  std::ifstream in(IBDEM_SOURCE_DIR "/docs/scene-reference.md");
-  std::stringstream ref;
-  ref << in.rdbuf();
-  std::ifstream ain(IBDEM_SOURCE_DIR "/docs/architecture.md");
-  std::stringstream arch;
-  arch << ain.rdbuf();
+  const std::string ref = test::slurp(IBDEM_SOURCE_DIR "/docs/scene-reference.md");
+  const std::string arch = test::slurp(IBDEM_SOURCE_DIR "/docs/architecture.md");
   REQUIRE(k->choices.size() == drag::drag_laws().size());
   for (std::size_t i = 0; i < drag::drag_laws().size(); ++i) {
     const auto& row = drag::drag_laws()[i];
@@ -102,8 +97,8 @@ TEST_CASE("the drag table, the schema and the scene reference list the same laws
     CHECK(std::string(drag::name_of(row.model)) == row.name);
     CHECK(drag::find_drag_law(row.name) == &row);
     CHECK(names.insert(row.name).second);  // unique
-    CHECK(ref.str().find("`\"" + std::string(row.name) + "\"`: " + row.help) != std::string::npos);
-    CHECK(arch.str().find("`" + std::string(row.name) + "`") != std::string::npos);
+    CHECK(ref.find("`\"" + std::string(row.name) + "\"`: " + row.help) != std::string::npos);
+    CHECK(arch.find("`" + std::string(row.name) + "`") != std::string::npos);
   }
   CHECK(drag::find_drag_law("stokes") == nullptr);
 }

@@ -32,7 +32,7 @@ void compare_with_brute_force(std::array<bool, 3> periodic, std::uint64_t seed) 
     for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
       // The stored image shift must give the minimum-image separation.
-      const Vec<D> d = p.x[j] + nl.shift_of(nl.shift[k]) - p.x[i];
+      const Vec<D> d = p.x[j] + nl.image_shift(nl.shift[k]) - p.x[i];
       const double cut = p.radius[i] + p.radius[j] + skin;
       CHECK(dot(d, d) < cut * cut);
       const auto key = std::minmax(i, j);

@@ -155,6 +155,24 @@ TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
                {"point", "outside the domain"}, "run");
 }
 
+TEST_CASE("the contact model and its pair parameters must agree", "[unit][scene]") {
+  expect_error("hooke_no_stiffness", kBase + "\n[dem]\ncontact_model = \"hooke\"\n",
+               {"[[contacts]] #1", "\"glass\", \"glass\"", "normal_stiffness", "hooke"});
+  expect_error("stiffness_with_hertz", replace(kBase, "damping = 0.05", "damping = 0.05\nnormal_stiffness = 1e4"),
+               {"normal_stiffness applies only to", "hooke"});
+  expect_error("unknown_model", kBase + "\n[dem]\ncontact_model = \"jkr\"\n",
+               {"contact_model", "\"hertz_mindlin\"", "\"hooke\""});
+  expect_error("rolling_negative", replace(kBase, "damping = 0.05", "damping = 0.05\nrolling_friction = -0.1"),
+               {"rolling_friction", "out of range"});
+  const std::string hooke = replace(kBase, "damping = 0.05", "damping = 0.05\nnormal_stiffness = 1e4") +
+                            "\n[dem]\ncontact_model = \"hooke\"\n";
+  const std::string path = write_scene("hooke_ok", hooke);
+  const CommandResult c = run_ibdem("check " + path);
+  INFO(c.out);
+  CHECK(c.code == 0);
+  CHECK(c.out.find("dem_hooke_glass_glass") != std::string::npos);  // the law's own contact-time limit
+}
+
 TEST_CASE("invalid TOML and missing required keys", "[unit][scene]") {
   expect_error("bad_toml", replace(kBase, "end_time = 1e-5", "end_time = = 1e-5"), {":4:", "not valid TOML"});
   expect_error("missing_key", replace(kBase, "end_time = 1e-5\n", ""), {"[scene]", "missing required key 'end_time'"});

@@ -89,7 +89,7 @@ TEST_CASE("--set overrides change the parsed scene before validation", "[unit][s
   REQUIRE(s.gas);
   CHECK(s.gas->cells == std::vector<int>{40, 60});
   CHECK(s.bodies.at(0).radius == 2e-3);
-  CHECK(s.contacts.at(1).damping == 0.05);
+  CHECK(s.contacts.at(1).params.damping == 0.05);
   CHECK(s.render.color_by == "speed");  // a bare word is a string
   CHECK(s.end_time == 2e-3);
   // An element of an array of values, and a table the file does not have.

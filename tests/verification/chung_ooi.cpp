@@ -5,11 +5,16 @@
 
 #include "csv_data.hpp"
 #include "dem_fixture.hpp"
-#include "ibdem/dem/time_step.hpp"
+#include "ibdem/scene/loader.hpp"
 
 using namespace ibdem;
 
 namespace {
+
+// Hertz contact duration (docs/reference-data.md): t_c = 2.868 (m*^2 / (R* E*^2 v))^0.2.
+double hertz_contact_time(double m_eff, double r_eff, double e_star, double v) {
+  return 2.868 * std::pow(m_eff * m_eff / (r_eff * e_star * e_star * v), 0.2);
+}
 
 struct Impact {
   double f_max = 0, d_max = 0, t_c = 0, restitution = 0;
@@ -30,11 +35,12 @@ Impact run_impact(bool on_wall, double R, double v, const MaterialSpec& m, doubl
     p.add({{0, 0, -R - gap / 2}}, {{0, 0, v}}, Vec<3>::zero(), R, m.density, 0, 0);
     p.add({{0, 0, R + gap / 2}}, {{0, 0, -v}}, Vec<3>::zero(), R, m.density, 0, 1);
   }
-  DemSettings s;
-  s.dt = dt;
-  s.skin = 0.2 * R;
+  DemSettings s = dem_defaults();
+  DemRun s_run;
+  s_run.dt = dt;
+  s_run.skin = 0.2 * R;
   s.max_overlap = 0.5;
-  DemSolver<3> dem(std::move(p), test::two_materials(m, rigid, 0.0, damping), box, walls, 1, Vec<3>::zero(), s);
+  DemSolver<3> dem(std::move(p), test::two_materials(m, rigid, 0.0, damping), box, walls, 1, Vec<3>::zero(), s, s_run);
   Impact out;
   auto overlap = [&]() {
     const auto& q = dem.particles();

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "dem_fixture.hpp"
+#include "ibdem/scene/loader.hpp"
 #include "ibdem/dem/time_step.hpp"
 #include "random_bed.hpp"
 
@@ -14,11 +15,12 @@ TEST_CASE("elastic bed of 1000 particles: no secular energy drift", "[verificati
   Box box = test::box3(0.0, 1.6e-3, true);
   // Solid fraction about 0.25, so that contacts are frequent.
   Particles<3> p = test::random_particles<3>(box, 1000, 45e-6, 55e-6, 0.5, 42);
-  DemSettings s;
-  s.dt = 0.2 * rayleigh_time_step(45e-6, glass.density, glass.youngs_modulus, glass.poisson_ratio);
-  s.skin = 0.3 * 45e-6;
+  DemSettings s = dem_defaults();
+  DemRun s_run;
+  s_run.dt = 0.2 * rayleigh_time_step(45e-6, glass.density, glass.youngs_modulus, glass.poisson_ratio);
+  s_run.skin = 0.3 * 45e-6;
   s.max_overlap = 0.5;
-  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.0, 0.0), box, {}, 1, Vec<3>::zero(), s);
+  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.0, 0.0), box, {}, 1, Vec<3>::zero(), s, s_run);
   const double ke0 = dem.kinetic_energy();
   const long steps = 100000, window = 2000;
   double e_start = 0, e_end = 0;

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "dem_fixture.hpp"
-#include "ibdem/dem/time_step.hpp"
 
 using namespace ibdem;
 
@@ -14,29 +13,9 @@ namespace {
 template <int D>
 void check_rolling(double mu, double v0) {
   const double R = 0.5e-3, g = 9.81;
-  const MaterialSpec glass = test::material(8.7e9, 0.3, 2500);
-  const MaterialSpec steel = test::material(210e9, 0.29, 7900);
-  const double mass = glass.density * 4.0 / 3.0 * M_PI * R * R * R;
-  // Start at the static Hertz overlap so there is no bounce.
-  const PairProps pw = pair_props(glass, steel, mu, 0.3);
-  const double d_eq = std::pow(3 * mass * g / (4 * pw.e_star * std::sqrt(R)), 2.0 / 3.0);
-  Particles<D> p;
-  Vec<D> x = Vec<D>::zero(), v = Vec<D>::zero(), grav = Vec<D>::zero();
-  x[D - 1] = R - d_eq;
-  v[0] = v0;
-  grav[D - 1] = -g;
-  p.add(x, v, spin_zero<D>(), R, glass.density, 0, 0);
-  Box box;
-  box.upper = {1.0, 1.0, 1.0};
-  box.lower = {-1.0, -1.0, 0.0};
-  box.periodic = {false, false, false};
-  std::vector<FlatWall> walls = {{D - 1, -1, 0.0}};
-  DemSettings s;
-  s.dt = 0.1 * rayleigh_time_step(R, glass.density, glass.youngs_modulus, glass.poisson_ratio);
-  s.skin = 0.2 * R;
-  DemSolver<D> dem(std::move(p), test::two_materials(glass, steel, mu, 0.3), box, walls, 1, grav, s);
+  DemSolver<D> dem = test::sphere_on_floor<D>(R, g, mu, 0.3, 0.0, v0, 0.0);
   const double t_roll = 2 * v0 / (7 * mu * g);
-  const long steps = static_cast<long>(1.5 * t_roll / s.dt);
+  const long steps = static_cast<long>(1.5 * t_roll / dem.time_step());
   for (long k = 0; k < steps; ++k) dem.step();
   const auto& q = dem.particles();
   double spin;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dem_fixture.hpp"
+#include "ibdem/scene/loader.hpp"
 #include "ibdem/dem/time_step.hpp"
 #include "random_bed.hpp"
 
@@ -15,17 +16,18 @@ template <int D>
 Particles<D> run(int threads, long steps, Box box, Vec<D> g) {
   const MaterialSpec glass = test::material(8.7e9, 0.3, 2500);
   Particles<D> p = test::random_particles<D>(box, D == 3 ? 2000 : 1500, 40e-6, 60e-6, 0.3, 7);
-  DemSettings s;
-  s.dt = 0.2 * rayleigh_time_step(40e-6, glass.density, glass.youngs_modulus, glass.poisson_ratio);
-  s.skin = 0.3 * 40e-6;
-  s.threads = threads;
+  DemSettings s = dem_defaults();
+  DemRun s_run;
+  s_run.dt = 0.2 * rayleigh_time_step(40e-6, glass.density, glass.youngs_modulus, glass.poisson_ratio);
+  s_run.skin = 0.3 * 40e-6;
+  s_run.threads = threads;
   std::vector<FlatWall> walls;
   for (int k = 0; k < D; ++k)
     if (!box.periodic[k]) {
       walls.push_back({k, -1, box.lower[k]});
       walls.push_back({k, +1, box.upper[k]});
     }
-  DemSolver<D> dem(std::move(p), test::two_materials(glass, glass, 0.3, 0.05), box, walls, 1, g, s);
+  DemSolver<D> dem(std::move(p), test::two_materials(glass, glass, 0.3, 0.05), box, walls, 1, g, s, s_run);
   for (long k = 0; k < steps; ++k) dem.step();
   // Back in id order for comparison.
   Particles<D> out = dem.particles();

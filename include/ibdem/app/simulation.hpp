@@ -123,4 +123,7 @@ GasGrid<D> gas_grid(const Scene& s, double mean_diameter);
 // Domain walls of the non-periodic faces.
 std::vector<FlatWall> domain_walls(const Scene& s);
 
+// The effective properties of every material pair the scene's [[contacts]] name.
+MaterialTable material_table(const Scene& s);
+
 }  // namespace ibdem

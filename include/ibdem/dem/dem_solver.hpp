@@ -1,10 +1,11 @@
 #pragma once
 // The DEM engine (Eqs. 1-2, 34-36): contact forces, velocity-Verlet
-// integration, neighbor list, contact history, domain walls.
+// integration, neighbor list, contact history, domain walls, bodies.
 #include <cstdint>
 #include <vector>
 
-#include "ibdem/dem/contact/mindlin.hpp"
+#include "ibdem/dem/contact/contact_law.hpp"
+#include "ibdem/dem/dem_settings.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/neighbor_list.hpp"
 #include "ibdem/dem/particles.hpp"
@@ -19,23 +20,38 @@ namespace ibdem {
 template <int D>
 void load_particles(const StateReader& r, Particles<D>& p);
 
-struct DemSettings {
-  double dt = 0;
-  double skin = 0;             // absolute, m
-  int sort_interval = 1;       // cell-sort every N rebuilds (0: never)
-  double max_overlap = 0.1;    // fraction of the smaller radius
-  int threads = 1;
-};
-
 struct DemTimings {
   double contacts = 0, integration = 0, neighbor = 0;
+};
+
+// Who a particle touches: another particle, a flat domain wall or a body.
+enum class PartnerKind : std::uint8_t { Particle, Wall, Body };
+struct Partner {
+  PartnerKind kind = PartnerKind::Particle;
+  std::uint32_t index = 0;  // particle index, wall or body number
+};
+
+// The state of a set of contacts: the tangential spring of each, and the
+// rolling spring when some pair resists rolling (else empty).
+template <int D>
+struct ContactStore {
+  std::vector<contact::TangentialHistory<D>> hist;
+  std::vector<Spin<D>> roll;
+  void assign(std::size_t n, bool rolling) {
+    hist.assign(n, {Vec<D>::zero(), 0.0});
+    roll.assign(rolling ? n : 0, spin_zero<D>());
+  }
+  void permute(const std::vector<std::uint32_t>& order) {
+    Particles<D>::permute_field(hist, order);
+    if (!roll.empty()) Particles<D>::permute_field(roll, order);
+  }
 };
 
 template <int D>
 class DemSolver {
  public:
   DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-            int wall_material, Vec<D> gravity, DemSettings settings);
+            int wall_material, Vec<D> gravity, const DemSettings& settings, DemRun run);
 
   // One velocity-Verlet step of dt.
   void step();
@@ -44,34 +60,35 @@ class DemSolver {
 
   Particles<D>& particles() { return p_; }
   const Particles<D>& particles() const { return p_; }
-  // Large solid objects the particles touch (Hertz-Mindlin with the body's
-  // material and surface velocity, from the body's signed distance). The
-  // bodies' contact_force and contact_torque are set by every force
+  // Large solid objects the particles touch (the contact law with the
+  // body's material and surface velocity, from the body's signed distance).
+  // The bodies' contact_force and contact_torque are set by every force
   // evaluation. The vector must outlive the solver.
   void attach_bodies(std::vector<RigidBody<D>>* bodies, const PeriodicFrame<D>& frame);
 
-  // Extra force per particle (drag, later), by index; cleared by nobody.
+  // Extra force per particle (drag), by index; cleared by nobody.
   std::vector<Vec<D>>& external_force() { return f_ext_; }
 
-  double time_step() const { return s_.dt; }
+  double time_step() const { return run_.dt; }
   // The overlap (fraction of the smaller radius) that stops a step.
-  void set_max_overlap(double f) { s_.max_overlap = f; }
-  double max_overlap() const { return s_.max_overlap; }
-  void set_gravity(const Vec<D>& g) { g_ = g; }
+  void set_max_overlap(double f) { max_overlap_limit_ = f; }
+  double max_overlap() const { return max_overlap_limit_; }
   const DemTimings& timings() const { return tm_; }
   void reset_timings() { tm_ = {}; }
   std::uint64_t steps() const { return steps_; }
   int neighbor_builds() const { return nl_.builds(); }
   std::size_t listed_pairs() const { return nl_.pair_count(); }
   std::size_t active_contacts() const;  // particle-particle, -wall and -body
+  double kinetic_energy() const;        // translational + rotational
+  // Stored in every normal, tangential and rolling spring: particle pairs,
+  // walls and bodies.
+  double elastic_energy() const;
+  // Largest overlap / smaller radius seen in the last force evaluation.
+  double max_overlap_ratio() const { return max_overlap_; }
   // Per particle, from the last force evaluation: the sum of its contact
   // forces (particles, walls, bodies; N) and its number of contacts.
   std::vector<Vec<D>> contact_force_sum() const;
   std::vector<int> coordination_numbers() const;
-  double kinetic_energy() const;   // translational + rotational
-  double elastic_energy() const;   // stored in Hertz normal springs (2/5 F d) and tangential springs
-  // Largest overlap / smaller radius seen in the last force evaluation.
-  double max_overlap_ratio() const { return max_overlap_; }
 
   // The whole state a restart needs to continue bit for bit: particles in
   // their current order with forces, the neighbor list and its build
@@ -83,23 +100,33 @@ class DemSolver {
   std::uint32_t index_of(std::int64_t id) const { return index_of_id_[id]; }
 
  private:
+  struct ThreadScratch;
   void rebuild();
+  // Contiguous particle ranges of about equal work (particles plus listed
+  // pairs), one per thread, from the current neighbor list.
+  void split_work();
   // The force loop over particles [lo, hi) owned by thread tid: writes
   // directly into the owned range, defers contributions to other ranges.
   void forces_range(std::uint32_t lo, std::uint32_t hi, int tid);
+  template <class Law, bool Rolling>
+  void forces_range(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc);
+  template <class Law, bool Rolling>
+  void wall_contacts(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc);
+  template <class Law, bool Rolling>
+  void body_contacts(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc);
   // Adds the deferred contributions of every thread that land in [lo, hi).
   void apply_deferred(std::uint32_t lo, std::uint32_t hi, int nthreads);
-  void finish_overlap(int nthreads);
+  void finish_step(int nthreads);
   void transfer_history(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
-                        const std::vector<contact::TangentialHistory<D>>& old_hist,
-                        const std::vector<std::int64_t>& old_id);
+                        const ContactStore<D>& old, const std::vector<std::int64_t>& old_id);
   void check_state() const;
   // Particles within the skin of each body; refreshed at every rebuild and
   // whenever a body's surface has travelled half the skin since.
   void find_body_candidates();
   bool bodies_moved_far() const;
-  void body_contacts(std::uint32_t lo, std::uint32_t hi, int tid, double& worst, std::int64_t& wi, std::int64_t& wj);
   void sum_body_forces(int nthreads);
+  template <typename F>
+  void for_each_contact(F&& f) const;  // f(i, partner, overlap, pair mass, props, history, rolling spring or null)
 
   Particles<D> p_;
   MaterialTable mat_;
@@ -108,17 +135,21 @@ class DemSolver {
   int wall_material_;
   Vec<D> g_;
   DemSettings s_;
+  DemRun run_;
+  double max_overlap_limit_;
+  bool rolling_ = false;
   NeighborList<D> nl_;
-  std::vector<contact::TangentialHistory<D>> hist_;                 // per listed pair
-  std::vector<std::vector<contact::TangentialHistory<D>>> wall_hist_;  // per wall, per particle
+  ContactStore<D> pairs_;               // per listed pair
+  std::vector<ContactStore<D>> walls_c_;   // per wall, per particle
+  std::vector<ContactStore<D>> bodies_c_;  // per body, per particle
   std::vector<Vec<D>> f_ext_;
   std::vector<RigidBody<D>>* bodies_ = nullptr;
   PeriodicFrame<D> frame_;
-  std::vector<std::vector<contact::TangentialHistory<D>>> body_hist_;  // per body, per particle
-  std::vector<std::vector<std::uint32_t>> body_cand_;                 // per body, sorted particle indices
-  std::vector<Vec<D>> body_cand_pos_;                                  // body centre at the last search
-  std::vector<double> body_cand_angle_;                                // and its rotation (angle or trace)
+  std::vector<std::vector<std::uint32_t>> body_cand_;  // per body, sorted particle indices
+  std::vector<Vec<D>> body_cand_pos_;                  // body centre at the last search
+  std::vector<double> body_cand_angle_;                // and its rotation (angle or trace)
   std::vector<std::uint32_t> index_of_id_;
+  std::vector<std::uint32_t> split_;  // thread t owns [split_[t], split_[t + 1])
   struct Deferred {
     std::uint32_t j;
     Vec<D> f;
@@ -127,15 +158,24 @@ class DemSolver {
   struct alignas(64) ThreadScratch {
     std::vector<Deferred> deferred;
     double worst = 0, max_disp2 = 0, check = 0;
-    std::int64_t worst_i = -1, worst_j = -1;
+    std::uint32_t worst_i = 0;
+    Partner worst_with;
     std::vector<Vec<D>> body_f;
     std::vector<Spin<D>> body_t;
+    void note(double ratio, std::uint32_t i, Partner with) {
+      if (ratio > worst) {
+        worst = ratio;
+        worst_i = i;
+        worst_with = with;
+      }
+    }
   };
   std::vector<ThreadScratch> scratch_;
   DemTimings tm_;
   std::uint64_t steps_ = 0;
   double max_overlap_ = 0;
-  std::int64_t worst_pair_[2] = {-1, -1};
+  std::uint32_t worst_i_ = 0;
+  Partner worst_with_;
 };
 
 }  // namespace ibdem

@@ -33,11 +33,9 @@ class NeighborList {
   std::vector<std::uint32_t> cell_order(Particles<D>& p);
 
   std::size_t pair_count() const { return partner.size(); }
-  Vec<D> shift_of(std::uint8_t code) const {
-    Vec<D> s;
-    for (int k = 0; k < D; ++k) s[k] = (static_cast<int>((code >> (2 * k)) & 3u) - 1) * len_[k];
-    return s;
-  }
+  // The periodic image shift of a pair's partner, from its code (a table
+  // look-up: the force loop reads it for every listed pair).
+  const Vec<D>& image_shift(std::uint8_t code) const { return shifts_[code]; }
   double skin() const { return skin_; }
   // Positions at the last build (for the displacement test fused into the drift).
   const std::vector<Vec<D>>& build_positions() const { return x_build_; }
@@ -60,6 +58,7 @@ class NeighborList {
   double skin_ = 0, cell_ = 0;
   std::array<int, 3> nc_{1, 1, 1};
   std::array<double, 3> len_{};
+  std::array<Vec<D>, 64> shifts_{};  // image shift by code: 2 bits per axis
   std::vector<Vec<D>> x_build_;
   std::vector<std::uint32_t> cell_start_, cell_items_;
   int builds_ = 0;

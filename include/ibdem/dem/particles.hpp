@@ -1,12 +1,22 @@
 #pragma once
 // Particle data as structure-of-arrays: one contiguous array per field.
 // 2-D scenes: spheres moving in the x-y plane, spin about z only.
+// for_each_field is the one list of the fields: resizing, sorting,
+// checkpoints and frames all walk it.
 #include <cstdint>
 #include <vector>
 
 #include "ibdem/util/vec.hpp"
 
 namespace ibdem {
+
+// A field's names: in checkpoints, and in frames ("" = not written there)
+// with its unit.
+struct ParticleField {
+  const char* name;
+  const char* frame_name;
+  const char* unit;
+};
 
 template <int D>
 struct Particles {
@@ -18,10 +28,26 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
 
+  // fn(ParticleField, field vector) for every field, in a fixed order
+  // (P: Particles<D>, const or not).
+  template <typename P, typename F>
+  static void for_each_field(P& p, F&& fn) {
+    fn(ParticleField{"x", "", "m"}, p.x);  // frames: the points
+    fn(ParticleField{"v", "velocity", "m/s"}, p.v);
+    fn(ParticleField{"f", "", "N"}, p.f);
+    fn(ParticleField{"w", "angular_velocity", "rad/s"}, p.w);
+    fn(ParticleField{"t", "", "N m"}, p.t);
+    fn(ParticleField{"radius", "", "m"}, p.radius);  // frames: the diameter
+    fn(ParticleField{"mass", "", "kg"}, p.mass);
+    fn(ParticleField{"inv_mass", "", "1/kg"}, p.inv_mass);
+    fn(ParticleField{"inv_inertia", "", "1/(kg m^2)"}, p.inv_inertia);
+    fn(ParticleField{"material", "material", "-"}, p.material);
+    fn(ParticleField{"band", "band", "-"}, p.band);
+    fn(ParticleField{"id", "id", "-"}, p.id);
+  }
+
   void resize(std::size_t n) {
-    x.resize(n); v.resize(n); f.resize(n); w.resize(n); t.resize(n);
-    radius.resize(n); mass.resize(n); inv_mass.resize(n); inv_inertia.resize(n);
-    material.resize(n); band.resize(n); id.resize(n);
+    for_each_field(*this, [n](const ParticleField&, auto& a) { a.resize(n); });
   }
 
   // Adds a solid sphere of the given density (I = 2/5 m R^2).
@@ -37,11 +63,7 @@ struct Particles {
 
   // Reorders every field: new index k holds old index order[k].
   void permute(const std::vector<std::uint32_t>& order) {
-    permute_field(x, order); permute_field(v, order); permute_field(f, order);
-    permute_field(w, order); permute_field(t, order);
-    permute_field(radius, order); permute_field(mass, order); permute_field(inv_mass, order);
-    permute_field(inv_inertia, order); permute_field(material, order); permute_field(band, order);
-    permute_field(id, order);
+    for_each_field(*this, [&](const ParticleField&, auto& a) { permute_field(a, order); });
   }
 
   template <typename T>

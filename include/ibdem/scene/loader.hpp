@@ -18,4 +18,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene load_scene_text(const std::string& text, const std::string& path,
                       const std::vector<std::string>& overrides = {});
 
+// [dem] with every key at its schema default (tests and tools that build
+// solvers without a scene file).
+DemSettings dem_defaults();
+
 }  // namespace ibdem

@@ -9,19 +9,16 @@
 #include <vector>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
+#include "ibdem/dem/dem_settings.hpp"
+#include "ibdem/dem/material_table.hpp"
 
 namespace ibdem {
 
 using Vec3d = std::array<double, 3>;
 
-struct MaterialSpec {
-  std::string name;
-  double density = 0, youngs_modulus = 0, poisson_ratio = 0;
-};
-
 struct ContactSpec {
   int a = 0, b = 0;         // material indices
-  double friction = 0, damping = 0;
+  ContactParams params;
 };
 
 struct SpeciesSpec {
@@ -34,16 +31,6 @@ struct SpeciesSpec {
   Vec3d velocity{};
   Vec3d angular_velocity{};
   bool settle = false;
-};
-
-struct DemSpec {
-  bool auto_time_step = true;
-  double time_step = 0;      // when not auto
-  double rayleigh_fraction = 0.2;
-  double skin = 0.3;
-  int sort_interval = 1;
-  double settle_speed = 0.005, settle_max_time = 0.5;
-  double max_overlap = 0.1;
 };
 
 struct GasBoundarySpec {
@@ -122,7 +109,7 @@ struct Scene {
   std::vector<MaterialSpec> materials;
   std::vector<ContactSpec> contacts;
   std::vector<SpeciesSpec> species;
-  DemSpec dem;
+  DemSettings dem;
   std::optional<GasSpec> gas;
   std::vector<BodySpec> bodies;
   std::vector<ProbeSpec> probes;

@@ -1,50 +1,27 @@
 #pragma once
-// The drag laws ([gas] drag): one file each, one row each in the table
-// below. A law is a struct with `name`, `help` and
+// The drag laws ([gas] drag): one file each, one entry each in the table
+// below (util/model_table.hpp). A law is a struct with `name`, `help` and
 //   static double beta(rho, mu, d, eps, slip)
 // giving the particle's drag eps f_d = beta (u - v) of Eq. 3 (kg/s) at the
 // gas density rho, viscosity mu, diameter d, void fraction eps and
 // interstitial slip |u - v|. The scene names one; it is resolved once at
 // set-up into a DragModel and visited once per gas step, never per particle.
 // docs/architecture.md: adding a law.
-#include <array>
 #include <string_view>
 #include <variant>
 
 #include "ibdem/coupling/drag/beetstra.hpp"
 #include "ibdem/coupling/drag/di_felice.hpp"
 #include "ibdem/coupling/drag/gidaspow.hpp"
+#include "ibdem/util/model_table.hpp"
 
 namespace ibdem::drag {
 
-using DragModel = std::variant<DiFelice, Gidaspow, Beetstra>;
+using DragModel = std::variant<DiFelice, Gidaspow, Beetstra>;  // the table: one entry per law
 
-struct DragLawRow {
-  const char* name;
-  const char* help;
-  DragModel model;
-};
-
-// The table: every law a scene may name, in the order --help-scene lists them.
-inline const std::array<DragLawRow, std::variant_size_v<DragModel>>& drag_laws() {
-  static const std::array<DragLawRow, std::variant_size_v<DragModel>> rows{{
-      {DiFelice::name, DiFelice::help, DiFelice{}},
-      {Gidaspow::name, Gidaspow::help, Gidaspow{}},
-      {Beetstra::name, Beetstra::help, Beetstra{}},
-  }};
-  return rows;
-}
-
-// The law of that name; nullptr if none.
-inline const DragLawRow* find_drag_law(std::string_view name) {
-  for (const auto& r : drag_laws())
-    if (name == r.name) return &r;
-  return nullptr;
-}
-
-inline const char* name_of(const DragModel& m) {
-  return std::visit([](const auto& law) { return std::decay_t<decltype(law)>::name; }, m);
-}
+inline const ModelRows<DragModel>& drag_laws() { return model_rows<DragModel>(); }
+inline const ModelRow<DragModel>* find_drag_law(std::string_view name) { return find_model<DragModel>(name); }
+inline const char* name_of(const DragModel& m) { return model_name(m); }
 
 // beta of the model's law (set-up and reports; the coupling visits the law
 // once per step instead).

@@ -21,6 +21,17 @@ struct TangentialResult {
   bool sliding;    // true if the Coulomb limit was reached
 };
 
+// A stored tangential force kept in the contact plane of the new normal n,
+// with its magnitude (the contact has rotated as a whole).
+template <int D>
+[[gnu::always_inline]] inline Vec<D> rotate_into_plane(Vec<D> ft, const Vec<D>& n) {
+  const double old2 = dot(ft, ft);
+  ft -= n * dot(n, ft);
+  const double new2 = dot(ft, ft);
+  if (new2 > 0.0) ft *= std::sqrt(old2 / new2);
+  return ft;
+}
+
 // n: unit normal from i to j; disp: tangential relative displacement of i
 // at the contact point over this step (v_t dt); a: contact radius now.
 template <int D>
@@ -28,11 +39,7 @@ template <int D>
                                    double a, double g_star, double friction, double normal_force) {
   Vec<D> ft = h.force;
   if (h.radius > 0.0) {
-    // Keep the history in the new tangent plane, with its magnitude.
-    const double old2 = dot(ft, ft);
-    ft -= n * dot(n, ft);
-    const double new2 = dot(ft, ft);
-    if (new2 > 0.0) ft *= std::sqrt(old2 / new2);
+    ft = rotate_into_plane(ft, n);
     if (a < h.radius) ft *= a / h.radius;  // unloading
   } else {
     ft = Vec<D>::zero();
