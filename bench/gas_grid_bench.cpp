@@ -18,6 +18,7 @@
 
 #include "ibdem/coupling/drag/di_felice.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/scene/loader.hpp"
 
 using namespace ibdem;
 
@@ -44,7 +45,7 @@ void run(int n, int steps, int threads) {
   bc[2].type = GasFace::MassInflow;
   bc[2].velocity = 0.05;
   bc[3].type = GasFace::Outflow;
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.dt = 5e-6;
   s.gravity = {0, -9.81, 0};
   s.threads = threads;
@@ -57,20 +58,25 @@ void run(int n, int steps, int threads) {
     if (g.coords(c)[1] < n / 2) eps[c] = u(rng);
   gas.initialize(eps);
   const double d = 100e-6, vp = M_PI / 6 * d * d * d;
-  for (int a = 0; a < D; ++a)
+  FaceFields<D> B, S;
+  for (int a = 0; a < D; ++a) {
+    B[a].assign(g.total, 0.0);
+    S[a].assign(g.total, 0.0);
     for (std::size_t f : gas.solved_faces(a)) {
       const double e = 0.5 * (eps[f] + eps[f - g.stride[a]]);
       if (e >= 1) continue;
       const double np = (1 - e) / vp;  // particles per volume
-      gas.drag_coefficient()[a][f] = np * drag::DiFelice::beta(1.2, 1.8e-5, d, e, 0.05 / e);
+      B[a][f] = np * drag::DiFelice::beta(1.2, 1.8e-5, d, e, 0.05 / e);
     }
-  for (int k = 0; k < 3; ++k) gas.step(eps);  // warm up (start-up transient)
+  }
+  const GasStepInput<D> in{&eps, &B, &S};
+  for (int k = 0; k < 3; ++k) gas.step(in);  // warm up (start-up transient)
   std::vector<double> ms, simple, lin, ns_per;
   const GasTimings t0 = gas.timings();
   for (int k = 0; k < steps; ++k) {
     const auto a = std::chrono::steady_clock::now();
     const GasTimings before = gas.timings();
-    const GasStepStats st = gas.step(eps);
+    const GasStepStats st = gas.step(in);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
     ms.push_back(1e3 * sec);
     simple.push_back(st.iterations);

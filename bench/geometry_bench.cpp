@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "ibdem/app/stability.hpp"
-#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/app/body_shape.hpp"
 #include "ibdem/geometry/distance_grid.hpp"
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/scene/loader.hpp"

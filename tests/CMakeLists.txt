@@ -54,7 +54,7 @@ ibdem_test(unit_solid_fraction SOURCES unit/solid_fraction.cpp LIBS ibdem_geomet
 ibdem_test(verification_ibm_momentum SOURCES verification/ibm_momentum.cpp LIBS ibdem_geometry)
 ibdem_test(unit_stl_import SOURCES unit/stl_import.cpp LIBS ibdem_geometry)
 add_dependencies(unit_stl_import ibdem)
-ibdem_test(verification_signed_distance SOURCES verification/signed_distance.cpp LIBS ibdem_geometry TIMEOUT 600)
+ibdem_test(verification_signed_distance SOURCES verification/signed_distance.cpp LIBS ibdem_app ibdem_geometry TIMEOUT 600)
 ibdem_test(verification_free_body_settling SOURCES verification/free_body_settling.cpp LIBS ibdem_geometry LABEL validation TIMEOUT 1800)
 ibdem_test(unit_body_contact SOURCES unit/body_contact.cpp LIBS ibdem_geometry)
 ibdem_test(verification_rotating_couette SOURCES verification/rotating_couette.cpp LIBS ibdem_geometry TIMEOUT 900)

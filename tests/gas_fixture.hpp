@@ -4,6 +4,8 @@
 #include <vector>
 
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/ibm/immersed_boundary.hpp"
+#include "ibdem/scene/loader.hpp"
 
 namespace ibdem::test {
 
@@ -13,7 +15,7 @@ struct GasBox {
   std::array<double, D> lo{}, hi{};
   std::array<bool, D> periodic{};
   std::array<GasBoundary, 2 * D> bc{};
-  GasSettings s;
+  GasSettings s = gas_defaults();
   double depth = 1e-3;
 
   GasGrid<D> grid() const { return GasGrid<D>(n, lo, hi, periodic, depth); }
@@ -24,6 +26,12 @@ struct GasBox {
     return g;
   }
 };
+
+// The inputs of a gas step with bodies and no particles.
+template <int D>
+GasStepInput<D> with_bodies(const std::vector<double>& eps, const ImmersedBoundary<D>& ibm) {
+  return {&eps, nullptr, nullptr, &ibm.face_alpha(), &ibm.face_object_velocity()};
+}
 
 // Largest |u_x - exact(y)| over the x-faces of a channel periodic in x.
 template <class F>

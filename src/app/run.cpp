@@ -307,7 +307,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
         .num("cfl_max", gst.max_cfl)
         .num("mass_initial", mass0)
         .num("mass_final", gas->total_mass());
-    if (s.gas->has_drive) gas_json.num("drive_pressure_gradient", gas->drive_gradient());
+    if (s.gas->has_drive()) gas_json.num("drive_pressure_gradient", gas->drive_gradient());
     if (gst.unconverged > 0)
       warnings.push_back(std::to_string(gst.unconverged) + " gas steps ended the SIMPLE loop above [gas] tolerance " +
                          "(largest residual " + std::to_string(gst.max_residual) + "); raise max_iterations");

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "ibdem/dem/insertion.hpp"
-#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/app/insertion.hpp"
+#include "ibdem/app/body_shape.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -140,39 +140,21 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   const GasSpec& gs = *s_.gas;
   auto& p = dem_->particles();
   GasGrid<D> grid = gas_grid<D>(s_, depth_);  // 2-D: the particles' slab depth
-  GasSettings gset;
+  GasSettings gset = gs.solver;  // the scene's, and what the run decides:
   sub_ = gas_substeps(s_, dt_);
   gset.dt = sub_ * dt_;
-  gset.temperature = gs.temperature;
-  gset.molar_mass = gs.molar_mass;
-  gset.viscosity = gs.viscosity;
-  gset.bulk_viscosity = gs.bulk_viscosity;
-  gset.pressure = gs.pressure;
-  gset.tolerance = gs.tolerance;
-  gset.max_iterations = gs.max_iterations;
-  gset.divergence_residual = gs.divergence_residual;
   for (int a = 0; a < 3; ++a) gset.gravity[a] = s_.gravity[a];
   gset.vertical_axis = s_.vertical_axis();
-  if (gs.has_drive) {
-    gset.drive_axis = gs.drive_axis;
-    gset.drive_velocity = gs.drive_superficial_velocity;
-  }
   gset.threads = threads_;
   std::array<GasBoundary, 2 * D> bc{};
-  for (int f = 0; f < 2 * D; ++f) {
-    bc[f].type = gas_face_type(gs.boundaries[f].type);
-    bc[f].velocity = gs.boundaries[f].velocity;
-    bc[f].ramp_time = gs.boundaries[f].ramp_time;
-    bc[f].pressure = gs.boundaries[f].pressure;
-    for (int a = 0; a < 3; ++a) bc[f].wall_velocity[a] = gs.boundaries[f].wall_velocity[a];
-  }
-  gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc);
+  std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
+  gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
   coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag);
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
     ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
-    ibm_->update(bodies_, *gas_);
+    ibm_->update(bodies_);
     coupling_->set_solid_fraction(&ibm_->cell_alpha());
   }
   if (resume) {  // the gas as it was; the particles' drag came with the DEM state
@@ -264,12 +246,17 @@ int Simulation<D>::advance() {
   using Clock = std::chrono::steady_clock;
   for (int k = 0; k < sub_; ++k) dem_step();  // 1-2. particles and bodies, the gas's force held
   auto& p = dem_->particles();
-  if (ibm_) ibm_->update(bodies_, *gas_);          // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27), timed by the IBM
+  if (ibm_) ibm_->update(bodies_);                 // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27), timed by the IBM
   auto t0 = Clock::now();
   const auto& eps = coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
   coupling_->deposit_drag(p, *gas_);             //    drag coefficients (Eqs. 5, 11)
   auto t1 = Clock::now();
-  const GasStepStats& st = gas_->step(eps);        // 4-9. the gas (Eqs. 18-24, A1-A20)
+  GasStepInput<D> in{&eps, &coupling_->drag_coefficient(), &coupling_->drag_source()};
+  if (ibm_) {
+    in.solid_fraction = &ibm_->face_alpha();
+    in.object_velocity = &ibm_->face_object_velocity();
+  }
+  const GasStepStats& st = gas_->step(in);         // 4-9. the gas (Eqs. 18-24, A1-A20)
   auto t2 = Clock::now();
   coupling_->particle_forces(p, *gas_, dem_->external_force());  // Eq. 3 for the next steps
   if (ibm_) ibm_->collect_forces(bodies_, *gas_);                 // Eqs. 28-29: - int f' dV

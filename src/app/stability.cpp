@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
-#include "ibdem/dem/insertion.hpp"
+#include "ibdem/app/insertion.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/time_step.hpp"
-#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/app/body_shape.hpp"
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/util/error.hpp"
@@ -205,7 +205,7 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
                 std::vector<std::string>& warnings) {
   const GasSpec& gs = *s.gas;
   const double dt = gas_substeps(s, dem_dt) * dem_dt;
-  const double rho0 = gs.molar_mass / (8.314472 * gs.temperature) * gs.pressure;  // Eq. 12
+  const double rho0 = gs.solver.molar_mass / (8.314472 * gs.solver.temperature) * gs.solver.pressure;  // Eq. 12
   double inv_h2 = 0, h_min = 1e300;
   for (int a = 0; a < s.dimensions; ++a) {
     const double h = (s.upper[a] - s.lower[a]) / gs.cells[a];
@@ -223,7 +223,7 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
   // Explicit viscous term (forward Euler, central differences): the
   // normal stress diffuses with (4/3 mu + mu_b) / rho.
   {
-    const double nu = (4.0 / 3.0 * gs.viscosity + gs.bulk_viscosity) / rho0;
+    const double nu = (4.0 / 3.0 * gs.solver.viscosity + gs.solver.bulk_viscosity) / rho0;
     std::ostringstream d;
     d << "explicit viscous diffusion, 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho = " << nu << " m2/s";
     out.push_back({"gas_viscous_diffusion", 1 / (2 * nu * inv_h2), dt, true, d.str()});
@@ -233,7 +233,7 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
   {
     double u = 0;
     for (const auto& b : gs.boundaries) u = std::max(u, std::abs(b.velocity));
-    if (gs.has_drive) u = std::max(u, std::abs(gs.drive_superficial_velocity));
+    if (gs.has_drive()) u = std::max(u, std::abs(gs.solver.drive_velocity));
     u /= 0.4;
     std::ostringstream d;
     d << "convective CFL 1 at the expected interstitial speed " << u
@@ -253,7 +253,7 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
     std::ostringstream det;
     det << "particle drag relaxation m / beta of " << m.name << " d = " << d << " m in a packed bed (eps = 0.4, "
         << drag::name_of(gs.drag) << " drag)";
-    out.push_back({"gas_drag_relaxation_" + m.name, drag::relaxation_time(gs.drag, mass, rho0, gs.viscosity, d), dt,
+    out.push_back({"gas_drag_relaxation_" + m.name, drag::relaxation_time(gs.drag, mass, rho0, gs.solver.viscosity, d), dt,
                    true, det.str()});
   }
 }

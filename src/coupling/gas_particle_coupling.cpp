@@ -17,6 +17,10 @@ template <int D>
 GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor)
     : g_(grid), law_(drag), eps_floor_(eps_floor), cells_(grid.interior()) {
   eps_.assign(g_.total, 1.0);
+  for (int a = 0; a < D; ++a) {
+    B_[a].assign(g_.total, 0.0);
+    S_[a].assign(g_.total, 0.0);
+  }
 }
 
 template <int D>
@@ -44,7 +48,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
 }
 
 template <int D>
-void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& gas) {
+void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, const GasSolver<D>& gas) {
   const std::size_t n = p.size();
   beta_.resize(n);
   v_dep_.resize(n);
@@ -77,8 +81,8 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, GasSolver<D>& g
       law_);
   const double inv_v = 1 / g_.cell_volume();
   for (int a = 0; a < D; ++a) {
-    auto& B = gas.drag_coefficient()[a];
-    auto& S = gas.drag_source()[a];
+    auto& B = B_[a];
+    auto& S = S_[a];
     std::fill(B.begin(), B.end(), 0.0);
     std::fill(S.begin(), S.end(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -116,8 +120,8 @@ std::array<std::vector<double>, D> GasParticleCoupling<D>::gas_drag_field(const 
   std::array<std::vector<double>, D> F;
   for (int a = 0; a < D; ++a) {
     F[a].assign(g_.total, 0.0);
-    const auto& B = gas.drag_coefficient()[a];
-    const auto& S = gas.drag_source()[a];
+    const auto& B = B_[a];
+    const auto& S = S_[a];
     const auto& u = gas.fluid_velocity(a);  // the drag acts at u_f (Eq. 16)
     for (std::size_t f = 0; f < g_.total; ++f) F[a][f] = B[f] * u[f] - S[f];  // F*_fp, Eq. 11
   }

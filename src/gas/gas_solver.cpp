@@ -7,23 +7,16 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "gas_internal.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
 
-GasFace gas_face_type(const std::string& name) {
-  if (name == "mass_inflow") return GasFace::MassInflow;
-  if (name == "outflow") return GasFace::Outflow;
-  if (name == "pressure") return GasFace::Pressure;
-  if (name == "slip") return GasFace::Slip;
-  return GasFace::Wall;
-}
-
 template <int D>
-GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc)
-    : g_(std::move(grid)), s_(settings), bc_(bc) {
+GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies)
+    : g_(std::move(grid)), s_(settings), bc_(bc), bodies_(bodies) {
   k_ = s_.molar_mass / (kGasConstant * s_.temperature);  // Eq. 12
   rho0_ = k_ * s_.pressure;
   for (int a = 0; a < D; ++a) {
@@ -32,11 +25,13 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
       throw InputError("[gas] cells: a non-periodic axis needs at least 2 cells");
   }
   const std::size_t T = g_.total;
-  // alpha_, uobj_, fprime_, uf_ stay empty until enable_immersed_boundary().
-  for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_}) f->assign(T, 0.0);
-  for (int a = 0; a < D; ++a)
-    for (auto* f : {&u_[a], &G_[a], &Gn_[a], &H_[a], &B_[a], &S_[a], &gradp_[a], &divtau_[a], &dfac_[a]})
-      f->assign(T, 0.0);
+  // fprime_ and uf_ exist only with bodies.
+  for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_, &zero_}) f->assign(T, 0.0);
+  for (int a = 0; a < D; ++a) {
+    for (auto* f : {&u_[a], &G_[a], &Gn_[a], &H_[a], &gradp_[a], &divtau_[a], &dfac_[a]}) f->assign(T, 0.0);
+    if (bodies_)
+      for (auto* f : {&fprime_[a], &uf_[a]}) f->assign(T, 0.0);
+  }
   cells_ = g_.interior();
   ordinal_.assign(T, -1);
   std::vector<int> ord_of(T, -1);
@@ -101,12 +96,6 @@ void GasSolver<D>::initialize(const std::vector<double>& eps_e) {
   finish_step(false);
   steps_ = 0;
   initialized_ = true;
-}
-
-template <int D>
-void GasSolver<D>::enable_immersed_boundary() {
-  for (int a = 0; a < D; ++a)
-    for (auto* f : {&alpha_[a], &uobj_[a], &fprime_[a], &uf_[a]}) f->assign(g_.total, 0.0);
 }
 
 template <int D>
@@ -241,8 +230,13 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
 // ---- the step --------------------------------------------------------------
 
 template <int D>
-const GasStepStats& GasSolver<D>::step(const std::vector<double>& eps_e) {
+const GasStepStats& GasSolver<D>::step(const GasStepInput<D>& in) {
   using Clock = std::chrono::steady_clock;
+  if (!in.void_fraction) throw std::logic_error("GasSolver::step: no void fraction");
+  if (bodies_ != (in.solid_fraction != nullptr) || (in.solid_fraction != nullptr) != (in.object_velocity != nullptr))
+    throw std::logic_error("GasSolver::step: body inputs must match the solver's construction");
+  in_ = in;
+  const std::vector<double>& eps_e = *in.void_fraction;
   stats_ = {};
   eps_old_ = eps_;
   mass_old_ = mass_;
@@ -273,6 +267,7 @@ const GasStepStats& GasSolver<D>::step(const std::vector<double>& eps_e) {
   finish_step(true);  // 7, 9. the new state
   tm_.update += std::chrono::duration<double>(Clock::now() - t0).count();
   ++steps_;
+  in_ = {};  // the inputs belong to the caller
   check_finite();
   return stats_;
 }
@@ -288,17 +283,18 @@ void GasSolver<D>::update_drive() {
   // velocity, not the gas's): U is the superficial velocity in a pipe, not
   // over the whole box around it.
   const int a = s_.drive_axis;
-  const bool ibm = !alpha_[0].empty();
+  const bool ibm = bodies_;
+  const auto &Ba = B(a), &Sa = S(a);
   const double dt = s_.dt, ha = g_.h[a];
   const std::ptrdiff_t sa = g_.stride[a];
   double free_flux = 0, per_gradient = 0, open = 0;
   for (std::size_t f : solved_[a]) {
     const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
     const double rf = 0.5 * (rho_[f - sa] + rho_[f]);
-    const double d = 1 / (1 + dt * B_[a][f] / (ef * rf));
-    const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + ef * rf * s_.gravity[a]) -
+    const double d = 1 / (1 + dt * Ba[f] / (ef * rf));
+    const double base = Gn_[a][f] + dt * (H_[a][f] + Sa[f] + ef * rf * s_.gravity[a]) -
                         dt * ef * (p_[f] - p_[f - sa]) / ha;
-    const double w = ibm ? 1 - alpha_[a][f] : 1.0;
+    const double w = ibm ? 1 - alpha(a)[f] : 1.0;
     free_flux += w * d * base;
     per_gradient += w * d * dt * ef;
     open += w;
@@ -310,9 +306,10 @@ void GasSolver<D>::update_drive() {
 template <int D>
 void GasSolver<D>::predict_fluxes() {
   const double dt = s_.dt;
-  const bool ibm = !alpha_[0].empty();
+  const bool ibm = bodies_;
   for (int a = 0; a < D; ++a) {
     const std::ptrdiff_t sa = g_.stride[a];
+    const auto &Ba = B(a), &Sa = S(a);
     const double ha = g_.h[a], ga = s_.gravity[a];
     const double drive = a == s_.drive_axis ? drive_dpdx_ : 0.0;
     const auto& faces = solved_[a];
@@ -323,10 +320,10 @@ void GasSolver<D>::predict_fluxes() {
       const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
       const double rf = 0.5 * k_ * (pstar_[f - sa] + pstar_[f]);  // Eq. 12 at p*
       const double mf = ef * rf;
-      const double d = 1 / (1 + dt * B_[a][f] / mf);  // semi-implicit drag
+      const double d = 1 / (1 + dt * Ba[f] / mf);  // semi-implicit drag
       // Eq. A6 (momentum with the current pressure), gravity at p* so that
       // a gas at rest in hydrostatic balance stays at rest.
-      const double base = Gn_[a][f] + dt * (H_[a][f] + S_[a][f] + mf * ga) -
+      const double base = Gn_[a][f] + dt * (H_[a][f] + Sa[f] + mf * ga) -
                           dt * ef * ((pstar_[f] - pstar_[f - sa]) / ha + drive);
       if (ibm) {
         // Eqs. 21 + 24: G^{n+1} = (1 - alpha) G* + alpha eps_e rho U_obj, with
@@ -335,7 +332,7 @@ void GasSolver<D>::predict_fluxes() {
         // u_f = G* / (eps_e rho), with no division by eps_e - alpha; the
         // particles feel u_f, the gas its drag at u_f, and the virtual force
         // is f' = (G^{n+1} - G*) / dt = alpha eps_e rho (U_obj - u_f) / dt (Eq. 24).
-        const double al = alpha_[a][f], U = uobj_[a][f];
+        const double al = alpha(a)[f], U = uobj(a)[f];
         const double gstar = d * base;
         G_[a][f] = (1 - al) * gstar + al * mf * U;
         uf_[a][f] = gstar / mf;

@@ -19,10 +19,8 @@ void GasSolver<D>::for_each_state_field(Self& g, F&& f) {
     const std::string at = std::string("gas/faces_") + "xyz"[a] + "/";
     f(at + "velocity", g.u_[a], false); f(at + "mass_flux", g.G_[a], false);
     f(at + "mass_flux_old", g.Gn_[a], false); f(at + "momentum_terms", g.H_[a], false);
-    f(at + "drag_coefficient", g.B_[a], false); f(at + "drag_source", g.S_[a], false);
     f(at + "pressure_gradient", g.gradp_[a], false); f(at + "stress_divergence", g.divtau_[a], false);
     f(at + "drag_factor", g.dfac_[a], false);
-    f(at + "alpha", g.alpha_[a], true); f(at + "object_velocity", g.uobj_[a], true);
     f(at + "virtual_force", g.fprime_[a], true); f(at + "fluid_velocity", g.uf_[a], true);
   }
 }
@@ -40,7 +38,7 @@ void GasSolver<D>::save_state(StateWriter& w) const {
 template <int D>
 void GasSolver<D>::load_state(const StateReader& r) {
   const std::size_t T = g_.total;
-  const bool ibm = has_immersed_boundary();
+  const bool ibm = bodies_;
   for_each_state_field(*this, [&](const std::string& name, std::vector<double>& f, bool needs_body) {
     r.array(name, f, needs_body && !ibm ? 0 : T);
   });

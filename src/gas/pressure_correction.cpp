@@ -19,7 +19,7 @@ long GasSolver<D>::correct_pressure() {
   double* val = L.A.valuePtr();
   std::fill(val, val + L.A.nonZeros(), 0.0);
   const double dt = s_.dt;
-  const bool ibm = !alpha_[0].empty();
+  const bool ibm = bodies_;
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(cells_.size());
 #pragma omp parallel for schedule(static) num_threads(s_.threads)
   for (std::ptrdiff_t r = 0; r < N; ++r) {
@@ -38,7 +38,7 @@ long GasSolver<D>::correct_pressure() {
       // a'' of Eqs. A12-A18: the object's share of the face flux, alpha M/(2RT) eps_e U_obj (p_L + p_U)
       // (alpha and U_obj are read on face n of a periodic axis too: set it to face 0's values)
       auto object_term = [&](std::size_t f) {
-        return ibm ? 0.25 * alpha_[a][f] * (eps_[f - sa] + eps_[f]) * k_ * uobj_[a][f] : 0.0;
+        return ibm ? 0.25 * alpha(a)[f] * (eps_[f - sa] + eps_[f]) * k_ * uobj(a)[f] : 0.0;
       };
       // Lower face: G = G* - c (p'_O - p'_W) + e (p'_W + p'_O), enters with -dt/h.
       if (!at_lo || bc_[2 * a].type == GasFace::Pressure) {

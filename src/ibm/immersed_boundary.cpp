@@ -22,7 +22,11 @@ ImmersedBoundary<D>::ImmersedBoundary(const GasGrid<D>& grid, std::array<double,
   }
   d_cell_ = std::pow(v, 1.0 / D);
   cell_alpha_.assign(g_.total, 0.0);
-  for (int a = 0; a < D; ++a) owner_[a].assign(g_.total, -1);
+  for (int a = 0; a < D; ++a) {
+    owner_[a].assign(g_.total, -1);
+    alpha_[a].assign(g_.total, 0.0);
+    uobj_[a].assign(g_.total, 0.0);
+  }
 }
 
 template <int D>
@@ -113,13 +117,12 @@ void ImmersedBoundary<D>::evaluate(const std::vector<RigidBody<D>>& bodies, cons
 }
 
 template <int D>
-void ImmersedBoundary<D>::update(const std::vector<RigidBody<D>>& bodies, GasSolver<D>& gas) {
+void ImmersedBoundary<D>::update(const std::vector<RigidBody<D>>& bodies) {
   const bool moving = std::any_of(bodies.begin(), bodies.end(), [](const RigidBody<D>& b) { return b.moves(); });
   if (evaluated_ && !moving) return;
   const auto t0 = std::chrono::steady_clock::now();
-  if (!gas.has_immersed_boundary()) gas.enable_immersed_boundary();
-  auto& A = gas.face_alpha();
-  auto& U = gas.face_object_velocity();
+  auto& A = alpha_;
+  auto& U = uobj_;
   const std::ptrdiff_t T = static_cast<std::ptrdiff_t>(g_.total);
   // Bodies that never move are evaluated once into the fixed layer; each
   // update evaluates the moving ones and keeps, at each location, the body
@@ -180,7 +183,7 @@ void ImmersedBoundary<D>::collect_forces(std::vector<RigidBody<D>>& bodies, cons
     b.gas_force = Vec<D>::zero();
     b.gas_torque = spin_zero<D>();
   }
-  if (!gas.has_immersed_boundary()) return;
+  if (!gas.has_bodies()) return;
   const double V = g_.cell_volume();  // a face's control volume
   for (int a = 0; a < D; ++a) {
     const auto& fp = gas.virtual_force(a);

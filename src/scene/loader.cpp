@@ -89,6 +89,7 @@ class Loader {
 
  // [dem] from an empty table: the schema's defaults.
   void defaults_dem(Scene& s) { read_dem(toml::table{}, s); }
+  void defaults_gas(const toml::table& root, Scene& s) { read_gas(root, s); }
 
  private:
   const toml::table& need_table(const toml::table& root, const char* name) {
@@ -330,18 +331,19 @@ class Loader {
         r.fail("cells", std::string("axis ") + kAxis[g.cells.size()] + " has walls: it needs at least 2 cells");
       g.cells.push_back(static_cast<int>(c));
     }
-    g.pressure = r.number("pressure");
-    g.temperature = r.number("temperature");
-    g.molar_mass = r.number("molar_mass");
-    g.viscosity = r.number("viscosity");
-    g.bulk_viscosity = r.number("bulk_viscosity");
+    GasSettings& gs = g.solver;
+    gs.pressure = r.number("pressure");
+    gs.temperature = r.number("temperature");
+    gs.molar_mass = r.number("molar_mass");
+    gs.viscosity = r.number("viscosity");
+    gs.bulk_viscosity = r.number("bulk_viscosity");
     g.time_step = r.number("time_step");
     g.drag = drag::find_drag_law(r.string("drag"))->model;  // the schema lists the table's names
-    g.tolerance = r.number("tolerance");
-    g.max_iterations = static_cast<int>(r.integer("max_iterations"));
-    g.divergence_residual = r.number("divergence_residual");
-    if (g.divergence_residual < g.tolerance)
-      r.fail("divergence_residual", "must not be below tolerance (" + std::to_string(g.tolerance) + ")");
+    gs.tolerance = r.number("tolerance");
+    gs.max_iterations = static_cast<int>(r.integer("max_iterations"));
+    gs.divergence_residual = r.number("divergence_residual");
+    if (gs.divergence_residual < gs.tolerance)
+      r.fail("divergence_residual", "must not be below tolerance (" + std::to_string(gs.tolerance) + ")");
     toml::table& gout = *out_.get("gas")->as_table();
     if (const toml::table* b = r.table("boundaries")) {
       toml::table ob;
@@ -355,23 +357,23 @@ class Loader {
         if (auto tn = face->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table of;
         TableReader rf(*face, schema::table("gas.boundaries.*"), file_, std::string("[gas.boundaries] ") + kFaces[f], of, type);
-        GasBoundarySpec bs;
-        bs.type = rf.string("type");
-        if (bs.type == "mass_inflow") {
+        GasBoundary bs;
+        bs.type = *gas_face_named(rf.string("type"));  // the schema lists kGasFaceNames
+        if (bs.type == GasFace::MassInflow) {
           bs.velocity = rf.number("velocity");
           bs.ramp_time = rf.number("ramp_time");
         }
-        if (bs.type == "pressure") {
+        if (bs.type == GasFace::Pressure) {
           bs.pressure = rf.number("pressure");
           bs.ramp_time = rf.number("ramp_time");
         }
-        if (bs.type == "wall")
+        if (bs.type == GasFace::Wall)
           if (auto wv = rf.numbers_opt("wall_velocity", s.dimensions)) {
-          bs.wall_velocity = to3(*wv);
-          if (bs.wall_velocity[f / 2] != 0)
-            rf.fail("wall_velocity", std::string("must be tangential to the wall: its ") + kAxis[f / 2] +
-                                         " component must be 0");
-        }
+            bs.wall_velocity = to3(*wv);
+            if (bs.wall_velocity[f / 2] != 0)
+              rf.fail("wall_velocity", std::string("must be tangential to the wall: its ") + kAxis[f / 2] +
+                                           " component must be 0");
+          }
         g.boundaries[f] = bs;
         ob.insert_or_assign(kFaces[f], std::move(of));
       }
@@ -380,11 +382,10 @@ class Loader {
     if (const toml::table* d = r.table("drive")) {
       toml::table od;
       TableReader rd(*d, schema::table("gas.drive"), file_, "[gas.drive]", od);
-      g.has_drive = true;
-      g.drive_axis = axis_index(rd.string("axis"));
-      if (g.drive_axis >= s.dimensions || !s.periodic[g.drive_axis])
+      gs.drive_axis = axis_index(rd.string("axis"));
+      if (gs.drive_axis >= s.dimensions || !s.periodic[gs.drive_axis])
         rd.fail("axis", "the drive axis must be a periodic axis of the domain");
-      g.drive_superficial_velocity = rd.number("superficial_velocity");
+      gs.drive_velocity = rd.number("superficial_velocity");
       gout.insert_or_assign("drive", std::move(od));
     }
     s.gas = g;
@@ -676,6 +677,18 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
 }
 
 }  // namespace
+
+GasSettings gas_defaults() {
+  Scene s;
+  s.dimensions = 2;
+  s.periodic = {true, true, true};
+  toml::table root;
+  root.insert("gas", toml::table{{"cells", toml::array{2, 2}}});
+  Loader("(defaults)").defaults_gas(root, s);
+  GasSettings g = s.gas->solver;
+  g.dt = s.gas->time_step;  // the schema's requested step, unrounded
+  return g;
+}
 
 DemSettings dem_defaults() {
   Scene s;

@@ -7,6 +7,7 @@
 
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/contact/contact_law.hpp"
+#include "ibdem/gas/boundary.hpp"
 
 namespace ibdem::schema {
 
@@ -67,6 +68,12 @@ template <typename Rows>
 std::vector<std::string> table_help(const Rows& rows) {
   std::vector<std::string> v;
   for (const auto& r : rows) v.push_back(r.help);
+  return v;
+}
+
+std::vector<std::string> gas_face_names() {
+  std::vector<std::string> v;
+  for (const auto& f : kGasFaceNames) v.push_back(f.name);
   return v;
 }
 
@@ -165,7 +172,7 @@ std::vector<TableSpec> build() {
       {"z_upper", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
   }});
   s.push_back({"gas.boundaries.*", "One face of the gas domain.", {
-      {"type", T::String, "-", "\"wall\"", any, {"mass_inflow", "outflow", "pressure", "wall", "slip"}, "boundary type"},
+      {"type", T::String, "-", "\"wall\"", any, gas_face_names(), "boundary type"},
       {"velocity", T::Number, "m/s", "", any, {}, "superficial velocity at the initial density", "", {"mass_inflow"}},
       {"ramp_time", T::Number, "s", "0.0", non_negative, {}, "mass_inflow: the velocity rises linearly from 0 over this time; pressure: the pressure moves linearly from [gas] pressure to its value (0: at once)", "", {"mass_inflow", "pressure"}},
       {"pressure", T::Number, "Pa", "", positive, {}, "fixed pressure", "", {"pressure"}},

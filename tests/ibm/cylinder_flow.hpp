@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "gas_fixture.hpp"
 #include "ibdem/geometry/solid_shape.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
@@ -32,7 +33,7 @@ inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, doubl
                        static_cast<int>(std::lround(height_d * cells_per_diameter))};
   const double depth = 1e-3;
   GasGrid<2> grid(n, {0.0, 0.0}, {n[0] * h, n[1] * h}, {false, false}, depth);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.viscosity = rho * U * D / re;
   s.dt = cfl * h / U;  // convective CFL in the free stream (about 1.5 x that beside the cylinder)
   s.tolerance = 1e-7;
@@ -44,13 +45,13 @@ inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, doubl
   bc[0].ramp_time = 2 * D / U;  // a smooth start: an impulsive one overshoots CFL 1 beside the cylinder
   bc[1].type = GasFace::Outflow;
   bc[2].type = bc[3].type = GasFace::Slip;
-  GasSolver<2> gas(grid, s, bc);
+  GasSolver<2> gas(grid, s, bc, true);
   std::vector<RigidBody<2>> bodies;
   const Vec<2> centre{{upstream_d * D, 0.5 * n[1] * h}};
   bodies.emplace_back("cylinder", std::shared_ptr<const SolidShape>(make_cylinder(0.5 * D, {{0, 0, 1}}, 0)), BodyMotion{},
                       0, centre, depth);
   ImmersedBoundary<2> ibm(grid, {n[0] * h, n[1] * h}, threads);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   gas.initialize(std::vector<double>(grid.total, 1.0));
   const double q = 0.5 * rho * U * U * D * depth;
   const long steps = std::lround(t_end_convective * D / U / s.dt);
@@ -60,7 +61,7 @@ inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, doubl
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> eps(grid.total, 1.0);
   for (long k = 1; k <= steps; ++k) {
-    gas.step(eps);
+    gas.step(test::with_bodies(eps, ibm));
     if (k == steps - window || k == steps) {
       ibm.collect_forces(bodies, gas);
       if (k == steps - window) cd_before = bodies[0].gas_force[0] / q;

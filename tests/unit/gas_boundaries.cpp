@@ -42,7 +42,7 @@ TEST_CASE("inflow to outflow: plug flow, mass out = mass in", "[gas][unit]") {
     auto g = b.make();
     const double G_in = g.initial_density() * 0.05;
     GasStepStats st;
-    for (int k = 0; k < 2000; ++k) st = g.step(g.void_fraction());
+    for (int k = 0; k < 2000; ++k) st = g.step({&g.void_fraction()});
     std::printf("top %d: iterations %d residual %.2e linear %ld, outlet flux %.6e vs inflow %.6e\n",
                 static_cast<int>(top), st.iterations, st.residual, st.linear_iterations, outlet_flux(g), G_in);
     CHECK(st.residual <= 1e-9);
@@ -61,7 +61,7 @@ TEST_CASE("a closed box of gas at rest stays at rest", "[gas][unit]") {
   b.periodic = {false, false};
   auto g = b.make();
   const double m0 = g.total_mass();
-  for (int k = 0; k < 200; ++k) g.step(g.void_fraction());
+  for (int k = 0; k < 200; ++k) g.step({&g.void_fraction()});
   double umax = 0;
   for (int a = 0; a < 2; ++a)
     for (double u : g.velocity(a)) umax = std::max(umax, std::abs(u));
@@ -79,7 +79,7 @@ TEST_CASE("slip walls carry no shear: a body force accelerates a plug", "[gas][u
   b.s.gravity = {0.5, 0, 0};  // along the channel
   b.s.dt = 1e-4;
   auto g = b.make();
-  for (int k = 0; k < 100; ++k) g.step(g.void_fraction());
+  for (int k = 0; k < 100; ++k) g.step({&g.void_fraction()});
   // u = g t everywhere (no wall friction); with no-slip walls it would lag near them.
   const auto& gr = g.grid();
   for (int j = 0; j < gr.n[1]; ++j) CHECK(g.velocity(0)[gr.index({1, j})] == Approx(0.5 * 100 * 1e-4).epsilon(1e-9));

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 #include "ibdem/ibm/solid_fraction.hpp"
 
@@ -31,18 +32,18 @@ AreaSums disc_area(double r_over_h, std::mt19937_64& rng) {
   const int n = static_cast<int>(std::ceil(2 * R / h)) + 20;
   GasGrid<2> grid({n, n}, {0.0, 0.0}, {n * h, n * h}, {false, false}, 1.0);
   std::array<GasBoundary, 4> bc{};
-  GasSolver<2> gas(grid, GasSettings{}, bc);
+  GasSolver<2> gas(grid, gas_defaults(), bc, true);
   std::uniform_real_distribution<double> u(-0.5 * h, 0.5 * h);
   const Vec<2> c{{0.5 * n * h + u(rng), 0.5 * n * h + u(rng)}};
   std::vector<RigidBody<2>> bodies;
   bodies.emplace_back("disc", std::shared_ptr<const SolidShape>(make_cylinder(R, {{0, 0, 1}}, 0)), BodyMotion{}, 0, c, 1.0);
   ImmersedBoundary<2> ibm(grid, {n * h, n * h}, 1);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   AreaSums s{0, 0, 0};
   for (std::size_t k : grid.interior()) {
     s.cells += ibm.cell_alpha()[k] * h * h;
-    s.xfaces += gas.face_alpha()[0][k] * h * h;
-    s.yfaces += gas.face_alpha()[1][k] * h * h;
+    s.xfaces += ibm.face_alpha()[0][k] * h * h;
+    s.yfaces += ibm.face_alpha()[1][k] * h * h;
   }
   return s;
 }

@@ -147,7 +147,7 @@ TEST_CASE("gas .vti frames round-trip through vtkXMLImageDataReader", "[unit][io
   std::vector<double> eps(g.grid().total, 1.0);
   for (std::size_t c : g.interior_cells()) eps[c] = 0.5 + 0.05 * g.grid().coords(c)[1];
   g.initialize(eps);
-  for (int k = 0; k < 20; ++k) g.step(eps);
+  for (int k = 0; k < 20; ++k) g.step({&eps});
   FrameSeries series("vtk_gas");
   series.write_gas(1e-3, g);
   require_inline_binary("vtk_gas/frames/gas_000000.vti");

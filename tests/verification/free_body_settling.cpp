@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "csv_data.hpp"
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 
 using namespace ibdem;
@@ -25,7 +26,7 @@ TEST_CASE("a disc settling between walls reaches Faxen's terminal velocity", "[i
   const double h = a / per_radius, depth = 1e-3;
   const int nx = static_cast<int>(std::lround(2 * l / h)), ny = 3 * nx;
   GasGrid<2> grid({nx, ny}, {0.0, 0.0}, {nx * h, ny * h}, {false, false}, depth);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.viscosity = 5e-3;  // a viscous gas: Re = rho U 2a / mu ~ 4e-3 (creeping flow)
   s.gravity = {0.0, -9.81, 0.0};
   const double rho_f = s.molar_mass * s.pressure / (GasSolver<2>::kGasConstant * s.temperature);
@@ -34,7 +35,7 @@ TEST_CASE("a disc settling between walls reaches Faxen's terminal velocity", "[i
   s.max_iterations = 30;
   s.threads = 2;
   std::array<GasBoundary, 4> bc{};  // walls all round
-  GasSolver<2> gas(grid, s, bc);
+  GasSolver<2> gas(grid, s, bc, true);
   BodyMotion m;
   m.kind = BodyMotion::Kind::Free;
   m.density = 30.0;  // 25 x the gas: added mass 4 %
@@ -43,7 +44,7 @@ TEST_CASE("a disc settling between walls reaches Faxen's terminal velocity", "[i
                       Vec<2>{{l, 0.75 * ny * h}}, depth);
   RigidBody<2>& b = bodies[0];
   ImmersedBoundary<2> ibm(grid, {nx * h, ny * h}, 2);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   gas.initialize(std::vector<double>(grid.total, 1.0));
   const double mass = b.mass(), weight = mass * 9.81;
   const double U_faxen = weight / depth * K / (4 * M_PI * s.viscosity);  // Stokes: F/(mu U L) = 4 pi / K
@@ -54,8 +55,8 @@ TEST_CASE("a disc settling between walls reaches Faxen's terminal velocity", "[i
   const std::vector<double> eps(grid.total, 1.0);
   double v_prev = 0, worst_balance = 0, v_early = 0;
   for (long k = 1; k <= steps; ++k) {
-    ibm.update(bodies, gas);
-    gas.step(eps);
+    ibm.update(bodies);
+    gas.step(test::with_bodies(eps, ibm));
     // Force balance over this step: the body's new velocity is the old one
     // plus (m g + F_gas) dt / m (Eq. 28), with F_gas from this gas step.
     ibm.collect_forces(bodies, gas);

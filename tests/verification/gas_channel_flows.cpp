@@ -56,7 +56,7 @@ TEST_CASE("plane Poiseuille flow converges at second order", "[gas][verification
     auto g = b.make();
     // Run to steady state: 20 decay times H^2 / (pi^2 nu) of the slowest mode.
     const int steps = static_cast<int>(20 * H * H / (M_PI * M_PI * nu) / b.s.dt) + 1;
-    for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+    for (int k = 0; k < steps; ++k) g.step({&g.void_fraction()});
     const double e = test::channel_error(g, [&](double y) { return rho * gx * y * (H - y) / (2 * mu); });
     const double umax = rho * gx * H * H / (8 * mu);
     std::printf("Poiseuille ny = %3d  steps %6d  max error %.3e m/s (%.2e of u_max)\n", ny, steps, e, e / umax);
@@ -80,7 +80,7 @@ TEST_CASE("transient Couette flow converges at second order", "[gas][verificatio
     const int steps = static_cast<int>(std::ceil(t_end / (0.2 * h * h / nu)));
     b.s.dt = t_end / steps;
     auto g = b.make();
-    for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+    for (int k = 0; k < steps; ++k) g.step({&g.void_fraction()});
     auto exact = [&](double y) {
       double u = U * y / H;
       for (int k = 1; k <= 400; ++k)
@@ -112,7 +112,7 @@ TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][ver
   b.s.dt = 0.2 * h * h / nu;
   auto g = b.make();
   const int steps = static_cast<int>(12 * H * H / (M_PI * M_PI * nu) / b.s.dt) + 1;
-  for (int k = 0; k < steps; ++k) g.step(g.void_fraction());
+  for (int k = 0; k < steps; ++k) g.step({&g.void_fraction()});
   const auto& gr = g.grid();
   double mean = 0;
   for (std::size_t c : g.interior_cells()) mean += g.mass_flux(0)[c];

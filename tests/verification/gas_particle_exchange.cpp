@@ -53,7 +53,7 @@ template <int D>
 void coupled_step(const Particles<D>& p, GasParticleCoupling<D>& cpl, GasSolver<D>& gas, std::vector<Vec<D>>& f) {
   const auto& eps = cpl.void_fraction(p);
   cpl.deposit_drag(p, gas);
-  gas.step(eps);
+  gas.step({&eps});
   cpl.particle_forces(p, gas, f);
 }
 

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 
 using namespace ibdem;
@@ -68,12 +69,12 @@ struct BoxRun {
 BoxRun vibrated_box(double plug_drag) {
   const double h = 0.25e-3, A = 0.9e-3, f = 55.0, w = 2 * M_PI * f, g = 9.81, depth = 1.1e-4;
   GasGrid<2> grid({39, 65}, {0.0, 0.0}, {39 * h, 65 * h}, {false, false}, depth);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.dt = 2e-5;
   s.gravity = {0.0, -g, 0.0};
   std::array<GasBoundary, 4> bc{};
   bc[2].type = bc[3].type = GasFace::Outflow;  // y lower / upper open, as in the scene
-  GasSolver<2> gas(grid, s, bc);
+  GasSolver<2> gas(grid, s, bc, true);
   BodyMotion shake;
   shake.kind = BodyMotion::Kind::Sinusoidal;
   shake.direction = {0, 1, 0};
@@ -84,18 +85,18 @@ BoxRun vibrated_box(double plug_drag) {
   bodies.emplace_back("box", std::shared_ptr<const SolidShape>(make_inverted(make_box({4.125e-3, 6.6e-3, 1.0}))),
                       shake, 0, centre, depth);
   ImmersedBoundary<2> ibm(grid, {39 * h, 65 * h}, 1);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   const std::vector<double> eps(grid.total, 1.0);
   gas.initialize(eps);
-  if (plug_drag > 0) {
-    // Faces 20-29 of both components (y 5-7.5 mm), across the whole width;
-    // a plug at rest: S = B v_plug = 0.
-    for (int a = 0; a < 2; ++a) {
-      gas.drag_coefficient()[a].assign(grid.total, 0.0);
-      gas.drag_source()[a].assign(grid.total, 0.0);
+  // Faces 20-29 of both components (y 5-7.5 mm), across the whole width;
+  // a plug at rest: S = B v_plug = 0.
+  FaceFields<2> B, S;
+  for (int a = 0; a < 2; ++a) {
+    B[a].assign(grid.total, 0.0);
+    S[a].assign(grid.total, 0.0);
+    if (plug_drag > 0)
       for (int i = 0; i < 39; ++i)
-        for (int j = 20; j < 30; ++j) gas.drag_coefficient()[a][grid.index({i, j})] = plug_drag;
-    }
+        for (int j = 20; j < 30; ++j) B[a][grid.index({i, j})] = plug_drag;
   }
   const double m0 = gas.total_mass();
 
@@ -110,8 +111,11 @@ BoxRun vibrated_box(double plug_drag) {
   for (long k = 1; k <= steps; ++k) {
     const double t = k * s.dt;
     bodies[0].set_time(t);
-    ibm.update(bodies, gas);
-    gas.step(eps);
+    ibm.update(bodies);
+    GasStepInput<2> in = test::with_bodies(eps, ibm);
+    in.drag_coefficient = &B;
+    in.drag_source = &S;
+    gas.step(in);
     if (t < 2e-3) continue;
     double usum = 0, plo = 0, phi = 0, rho = 0;
     int nu = 0, np = 0;

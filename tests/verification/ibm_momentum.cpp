@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 
 using namespace ibdem;
@@ -25,12 +26,12 @@ Vec<D> gas_momentum(const GasSolver<D>& gas) {
 TEST_CASE("gas plus free body momentum changes by the external force alone", "[ibm]") {
   const double L = 8e-3, h = L / 40, depth = 1e-3;
   GasGrid<2> grid({40, 40}, {0.0, 0.0}, {L, L}, {true, true}, depth);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.dt = 2e-5;
   s.tolerance = 1e-9;
   s.max_iterations = 30;
   std::array<GasBoundary, 4> bc{};
-  GasSolver<2> gas(grid, s, bc);
+  GasSolver<2> gas(grid, s, bc, true);
   BodyMotion m;
   m.kind = BodyMotion::Kind::Free;
   m.density = 50.0;  // 40 x the gas: the explicit exchange is stable
@@ -38,7 +39,7 @@ TEST_CASE("gas plus free body momentum changes by the external force alone", "[i
   bodies.emplace_back("disc", std::shared_ptr<const SolidShape>(make_cylinder(1e-3, {{0, 0, 1}}, 0)), m, 0,
                       Vec<2>{{0.37 * L, 0.52 * L}}, depth);
   ImmersedBoundary<2> ibm(grid, {L, L}, 1);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   gas.initialize(std::vector<double>(grid.total, 1.0));
   RigidBody<2>& b = bodies[0];
   const Vec<2> F_ext{{3e-5, -1.5e-5}};  // N, on the body for the first half
@@ -48,8 +49,8 @@ TEST_CASE("gas plus free body momentum changes by the external force alone", "[i
   double scale = 0;
   for (int k = 0; k < steps; ++k) {
     const Vec<2> F = k < steps / 2 ? F_ext : Vec<2>::zero();
-    ibm.update(bodies, gas);  // alpha, U_obj at the body's pose
-    gas.step(std::vector<double>(grid.total, 1.0));
+    ibm.update(bodies);  // alpha, U_obj at the body's pose
+    gas.step(test::with_bodies(std::vector<double>(grid.total, 1.0), ibm));
     ibm.collect_forces(bodies, gas);  // - int f' dV (Eq. 28)
     b.integrate(s.dt, b.gas_force + F, b.gas_torque);
     impulse += F * s.dt;

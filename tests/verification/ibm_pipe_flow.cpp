@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 
 using namespace ibdem;
@@ -36,7 +37,7 @@ PipeResult pipe(int cells_per_radius) {
   const int nyz = 2 * cells_per_radius + 6, nx = 4;  // three cells of solid each side
   const double half = 0.5 * nyz * h;
   GasGrid<3> grid({nx, nyz, nyz}, {0.0, -half, -half}, {nx * h, half, half}, {true, false, false}, 1.0);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.viscosity = mu;  // Re = 2 R U / nu ~ 0.1: laminar, quick to reach steady state
   s.drive_axis = 0;
   s.drive_velocity = U;
@@ -46,20 +47,20 @@ PipeResult pipe(int cells_per_radius) {
   const double nu = mu / rho;
   s.dt = 0.5 * h * h / (2 * 4.0 / 3.0 * nu * 3);  // half the explicit viscous limit in 3-D
   std::array<GasBoundary, 6> bc{};
-  GasSolver<3> gas(grid, s, bc);
+  GasSolver<3> gas(grid, s, bc, true);
   std::vector<RigidBody<3>> bodies;
   bodies.emplace_back("pipe", std::shared_ptr<const SolidShape>(make_inverted(make_cylinder(R, {{1, 0, 0}}, 0))),
                       BodyMotion{}, 0, Vec<3>{{0.5 * nx * h, 0.0, 0.0}}, 1.0);
   ImmersedBoundary<3> ibm(grid, {nx * h, half, half}, 1);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   gas.initialize(std::vector<double>(grid.total, 1.0));
   // The slowest mode decays as exp(-j_0^2 nu t / R^2), j_0 = 2.405: 4 R^2/nu
   // leaves e^-23 of the start-up.
   const long steps = std::lround(4 * R * R / nu / s.dt);
   const std::vector<double> eps(grid.total, 1.0);
-  for (long k = 0; k < steps; ++k) gas.step(eps);
+  for (long k = 0; k < steps; ++k) gas.step(test::with_bodies(eps, ibm));
 
-  const auto& alpha = gas.face_alpha()[0];
+  const auto& alpha = ibm.face_alpha()[0];
   double flux = 0, open = 0, centre = 0;
   int nc = 0;
   for (std::size_t k : grid.interior()) {

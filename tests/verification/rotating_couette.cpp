@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gas_fixture.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 
 using namespace ibdem;
@@ -21,14 +22,14 @@ CouetteResult couette(int cells_per_r1) {
   const double h = R1 / cells_per_r1, L = 2 * R2 + 8 * h;
   const int n = static_cast<int>(std::lround(L / h));
   GasGrid<2> grid({n, n}, {0.0, 0.0}, {n * h, n * h}, {false, false}, depth);
-  GasSettings s;
+  GasSettings s = gas_defaults();
   s.viscosity = 1e-3;  // Re = omega R1^2 / nu = 0.024: laminar, and a short spin-up time
   const double rho = s.molar_mass * s.pressure / (GasSolver<2>::kGasConstant * s.temperature);
   s.dt = 0.5 * h * h * rho / (4 * 4.0 / 3.0 * s.viscosity);
   s.tolerance = 1e-9;
   s.max_iterations = 30;
   std::array<GasBoundary, 4> bc{};
-  GasSolver<2> gas(grid, s, bc);
+  GasSolver<2> gas(grid, s, bc, true);
   const Vec<2> c{{0.5 * n * h, 0.5 * n * h}};
   BodyMotion spin;
   spin.kind = BodyMotion::Kind::Rotating;
@@ -38,15 +39,15 @@ CouetteResult couette(int cells_per_r1) {
   bodies.emplace_back("outer", std::shared_ptr<const SolidShape>(make_inverted(make_cylinder(R2, {{0, 0, 1}}, 0))),
                       BodyMotion{}, 0, c, depth);
   ImmersedBoundary<2> ibm(grid, {n * h, n * h}, 1);
-  ibm.update(bodies, gas);
+  ibm.update(bodies);
   gas.initialize(std::vector<double>(grid.total, 1.0));
   const double nu = s.viscosity / rho;
   const long steps = std::lround(8 * (R2 - R1) * (R2 - R1) / nu / s.dt);  // 8 viscous times across the gap
   const std::vector<double> eps(grid.total, 1.0);
   for (long k = 1; k <= steps; ++k) {
     bodies[0].set_time(k * s.dt);
-    ibm.update(bodies, gas);
-    gas.step(eps);
+    ibm.update(bodies);
+    gas.step(test::with_bodies(eps, ibm));
   }
   ibm.collect_forces(bodies, gas);
   const double exact_T = -4 * M_PI * s.viscosity * omega * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1) * depth;

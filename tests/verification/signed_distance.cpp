@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/app/body_shape.hpp"
 #include "ibdem/geometry/distance_grid.hpp"
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/geometry/solid_shape.hpp"

@@ -13,7 +13,7 @@
 //
 // A gas step, as the paper's procedure orders it:
 //   after the DEM sub-steps,  void_fraction()  -> eps_e^{n+1}  (step 3)
-//                              deposit_drag()   -> B, S of the gas solver
+//                              deposit_drag()   -> B, S, inputs of the gas step
 //   after the gas step,       particle_forces() -> Eq. 3 for each particle,
 //                              held over the next DEM sub-steps.
 #include <array>
@@ -37,9 +37,13 @@ class GasParticleCoupling {
   const std::vector<double>& void_fraction(const Particles<D>& p);
 
   // Drag coefficients beta_i (Eq. 3's eps f_d = beta (u - v), the scene's
-  // drag law: Eq. 5 for Di Felice) from the gas state
-  // and the particles' velocities now, spread onto the faces as B and S.
-  void deposit_drag(const Particles<D>& p, GasSolver<D>& gas);
+  // drag law: Eq. 5 for Di Felice) from the gas state and the particles'
+  // velocities now, spread onto the faces as B and S (Eq. 11).
+  void deposit_drag(const Particles<D>& p, const GasSolver<D>& gas);
+  // Per face of each component, every storage index: B = sum_i w beta_i / V
+  // and S = sum_i w beta_i v_i / V of the last deposit_drag().
+  const FaceFields<D>& drag_coefficient() const { return B_; }
+  const FaceFields<D>& drag_source() const { return S_; }
 
   // Eq. 3 for each particle with the gas's new state:
   // -V_p grad p + V_p div tau + beta (u(x_p) - v_p), v_p as deposited.
@@ -70,6 +74,7 @@ class GasParticleCoupling {
   std::vector<std::array<Stencil<D>, D>> face_w_;
   std::vector<double> beta_;
   std::vector<Vec<D>> v_dep_, drag_;
+  FaceFields<D> B_, S_;
   std::size_t floored_ = 0;
   double min_raw_ = 1;
 };

@@ -2,7 +2,8 @@
 // Boundary conditions of the gas on the faces of the domain
 // (interface.md [gas.boundaries], [gas.drive]).
 #include <array>
-#include <string>
+#include <optional>
+#include <string_view>
 
 namespace ibdem {
 
@@ -29,6 +30,20 @@ struct GasBoundary {
   bool open() const { return type == GasFace::MassInflow || type == GasFace::Outflow || type == GasFace::Pressure; }
 };
 
-GasFace gas_face_type(const std::string& name);  // the scene's names: "wall", "outflow", ...
+// The scene's name of each face type ([gas.boundaries] type), in the order
+// the schema lists them; periodic faces come from [domain] periodic.
+struct GasFaceName {
+  const char* name;
+  GasFace face;
+};
+inline constexpr GasFaceName kGasFaceNames[] = {
+    {"mass_inflow", GasFace::MassInflow}, {"outflow", GasFace::Outflow}, {"pressure", GasFace::Pressure},
+    {"wall", GasFace::Wall},              {"slip", GasFace::Slip},
+};
+inline std::optional<GasFace> gas_face_named(std::string_view name) {
+  for (const auto& f : kGasFaceNames)
+    if (name == f.name) return f.face;
+  return std::nullopt;
+}
 
 }  // namespace ibdem

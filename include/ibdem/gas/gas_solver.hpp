@@ -11,7 +11,7 @@
 //   G^{n+1} = (1 - alpha) D [G^n + dt (H^n + S) - dt eps_e grad p^{n+1}] + alpha eps_e rho U_obj   (Eq. A3)
 //   D = 1 / (1 + dt B / (eps_e rho))
 //
-// where B and S come from the coupling: the drag on the gas is
+// where B and S come from the coupling (GasStepInput): the drag on the gas is
 // -F*_fp = B (u_p - u^{n+1}) summed over particles (Eq. 11), so
 // S = sum beta v / V, B = sum beta / V at each face. Semi-implicit drag
 // keeps a packed bed stable at gas steps far above its drag relaxation
@@ -22,9 +22,8 @@
 // pressure is the ideal-gas pressure of that mass (Eq. 12). The SIMPLE
 // residual then measures only how far p and the fluxes are from agreeing.
 //
-// The immersed-boundary slots: face_alpha() and face_object_velocity()
-// (Eqs. 15-17, 23-24) enter the assembly as in Eqs. A6-A19; empty arrays
-// mean no body.
+// The immersed bodies' alpha and U_obj per face (Eqs. 15-17, 23-24), also
+// inputs of the step, enter the assembly as in Eqs. A6-A19.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -37,20 +36,37 @@
 
 namespace ibdem {
 
+// [gas] as the loader resolves it (the defaults are the schema's,
+// gas_defaults() in scene/loader.hpp), with what a run adds: the time
+// step rounded to whole DEM steps, gravity and the threads.
 struct GasSettings {
-  double dt = 1e-6;               // s
-  double temperature = 293, molar_mass = 0.0288;
-  double viscosity = 1.8e-5, bulk_viscosity = 0;
-  double pressure = 101325;       // initial pressure at the top of the vertical axis, Pa
-  double tolerance = 1e-6;        // relative mass residual per cell for the SIMPLE loop
-  int max_iterations = 50;
-  double divergence_residual = 1e-3;  // above this after the loop: the step diverged, RunError
+  double dt = 0;                  // s
+  double temperature = 0, molar_mass = 0;
+  double viscosity = 0, bulk_viscosity = 0;
+  double pressure = 0;            // initial pressure at the top of the vertical axis, Pa
+  double tolerance = 0;           // relative mass residual per cell for the SIMPLE loop
+  int max_iterations = 0;
+  double divergence_residual = 0; // above this after the loop: the step diverged, RunError
   std::array<double, 3> gravity{};
   int vertical_axis = 1;
-  // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U.
+  // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U (-1: none).
   int drive_axis = -1;
   double drive_velocity = 0;
   int threads = 1;
+};
+
+template <int D>
+using FaceFields = std::array<std::vector<double>, D>;  // one value per storage index, per face component
+
+// What a gas step takes from the particles and the bodies (procedure
+// steps 3 and 2), every storage index of the grid; null: none of them.
+template <int D>
+struct GasStepInput {
+  const std::vector<double>* void_fraction = nullptr;  // eps_e per cell (Eqs. 14, 20); required
+  const FaceFields<D>* drag_coefficient = nullptr;     // B = sum w beta / V (Eq. 11)
+  const FaceFields<D>* drag_source = nullptr;          // S = sum w beta v / V
+  const FaceFields<D>* solid_fraction = nullptr;       // alpha (Eqs. 15, 25-27)
+  const FaceFields<D>* object_velocity = nullptr;      // U_obj (Eq. 17)
 };
 
 struct GasStepStats {
@@ -69,7 +85,9 @@ class GasSolver {
  public:
   static constexpr double kGasConstant = 8.314472;  // J/(mol K), Eq. 12
 
-  GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc);
+  // `bodies`: immersed bodies will take part (their inputs, the virtual
+  // force and the fluid velocity u_f of Eq. 16 are kept).
+  GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies = false);
   ~GasSolver();
   GasSolver(GasSolver&&) noexcept;
   GasSolver& operator=(GasSolver&&) noexcept;
@@ -78,38 +96,23 @@ class GasSolver {
   // per interior cell (storage index space, ghosts ignored).
   void initialize(const std::vector<double>& eps_e);
 
-  // Implicit drag coefficients per face of each component (coupling input):
-  // B = sum_i w beta_i / V and S = sum_i w beta_i v_i / V. Zero = no drag.
-  std::array<std::vector<double>, D>& drag_coefficient() { return B_; }
-  std::array<std::vector<double>, D>& drag_source() { return S_; }
-  const std::array<std::vector<double>, D>& drag_coefficient() const { return B_; }
-  const std::array<std::vector<double>, D>& drag_source() const { return S_; }
-  // Immersed boundary: allocates the arrays below (otherwise empty: no body).
-  void enable_immersed_boundary();
-  bool has_immersed_boundary() const { return !alpha_[0].empty(); }
-  // Input per face of each component, every storage index (ghosts and
-  // face n of periodic axes included): alpha (Eqs. 15, 25-27) and the
-  // component of U_obj (Eq. 17).
-  std::array<std::vector<double>, D>& face_alpha() { return alpha_; }
-  std::array<std::vector<double>, D>& face_object_velocity() { return uobj_; }
-  const std::array<std::vector<double>, D>& face_alpha() const { return alpha_; }
-  const std::array<std::vector<double>, D>& face_object_velocity() const { return uobj_; }
+  bool has_bodies() const { return bodies_; }
   // Output at the solved faces: the virtual force f' of the last step (N/m^3,
   // Eqs. 23-24) and the fluid's own velocity u_f (Eq. 16).
   const std::vector<double>& virtual_force(int a) const { return fprime_[a]; }
-  // The velocity the particles feel: u_f with a body, u without.
-  const std::vector<double>& fluid_velocity(int a) const { return alpha_[0].empty() ? u_[a] : uf_[a]; }
+  // The velocity the particles feel: u_f with bodies, u without.
+  const std::vector<double>& fluid_velocity(int a) const { return bodies_ ? uf_[a] : u_[a]; }
 
   // Steps 4-8 of the procedure: advances the gas by dt to the void
-  // fractions eps_e (interior cells). Throws RunError on non-finite values
-  // or a convective CFL number above 1.
-  const GasStepStats& step(const std::vector<double>& eps_e);
+  // fractions eps_e (interior cells) with the particles' drag and the
+  // bodies' alpha and U_obj. Throws RunError on non-finite values or a
+  // convective CFL number above 1.
+  const GasStepStats& step(const GasStepInput<D>& in);
 
   const GasGrid<D>& grid() const { return g_; }
   const GasSettings& settings() const { return s_; }
   const std::array<GasBoundary, 2 * D>& boundaries() const { return bc_; }
   double dt() const { return s_.dt; }
-  double rho_per_pressure() const { return k_; }  // M / (R T), Eq. 12
   double initial_density() const { return rho0_; }
 
   // Fields (storage index space; ghosts filled after each step).
@@ -167,8 +170,17 @@ class GasSolver {
   std::array<GasBoundary, 2 * D> bc_;
   double k_ = 0, rho0_ = 0;
 
+  // The step's inputs (valid during step()); zero where an input is absent.
+  const std::vector<double>& B(int a) const { return in_.drag_coefficient ? (*in_.drag_coefficient)[a] : zero_; }
+  const std::vector<double>& S(int a) const { return in_.drag_source ? (*in_.drag_source)[a] : zero_; }
+  const std::vector<double>& alpha(int a) const { return (*in_.solid_fraction)[a]; }
+  const std::vector<double>& uobj(int a) const { return (*in_.object_velocity)[a]; }
+
+  bool bodies_ = false;
+  GasStepInput<D> in_;
+  std::vector<double> zero_;
   std::vector<double> p_, rho_, eps_, eps_old_, mass_, mass_old_, resid_, pstar_;
-  std::array<std::vector<double>, D> u_, G_, Gn_, H_, B_, S_, alpha_, uobj_, fprime_, uf_, gradp_, divtau_, dfac_;
+  std::array<std::vector<double>, D> u_, G_, Gn_, H_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;
   std::vector<int> ordinal_;  // storage index -> unknown number (periodic images too), -1 outside

@@ -2,7 +2,7 @@
 // The immersed boundary of the paper (Kajishima's method with Yuki's
 // solid fraction): from the bodies' poses, the solid fraction alpha of
 // every cell and every staggered face (Eqs. 15, 25-27) and the object
-// velocity U_obj there (Eq. 17), handed to the gas solver, whose SIMPLE
+// velocity U_obj there (Eq. 17), inputs of the gas step, whose SIMPLE
 // loop applies the virtual force f' (Eqs. 21, 23-24) and the a'' terms of
 // the pressure correction (Eqs. A4-A20). After the gas step, minus the
 // integral of f' over each body is its gas force and torque (Eqs. 28-29):
@@ -20,10 +20,13 @@ class ImmersedBoundary {
  public:
   ImmersedBoundary(const GasGrid<D>& grid, std::array<double, D> domain_upper, int threads);
 
-  // Eqs. 15, 17, 25-27 at the bodies' current poses; writes the gas solver's
-  // face_alpha() and face_object_velocity(). Bodies that do not move are
-  // evaluated once.
-  void update(const std::vector<RigidBody<D>>& bodies, GasSolver<D>& gas);
+  // Eqs. 15, 17, 25-27 at the bodies' current poses: face_alpha() and
+  // face_object_velocity(). Bodies that do not move are evaluated once.
+  void update(const std::vector<RigidBody<D>>& bodies);
+  // Per face of each component, every storage index (ghosts and face n of
+  // periodic axes included): alpha (Eqs. 15, 25-27) and U_obj (Eq. 17).
+  const FaceFields<D>& face_alpha() const { return alpha_; }
+  const FaceFields<D>& face_object_velocity() const { return uobj_; }
 
   // After the gas step: gas_force and gas_torque of every body, minus the
   // integral of f' over the faces each body owns (Eqs. 28-29).
@@ -50,6 +53,7 @@ class ImmersedBoundary {
   int threads_ = 1;
   double d_cell_ = 0;  // Eq. 25's cell size: (prod h)^(1/D)
   std::vector<double> cell_alpha_;
+  FaceFields<D> alpha_, uobj_;
   std::array<std::vector<int>, D> owner_;
   // The bodies that never move, evaluated once.
   std::vector<double> fixed_cell_;

@@ -21,5 +21,8 @@ Scene load_scene_text(const std::string& text, const std::string& path,
 // [dem] with every key at its schema default (tests and tools that build
 // solvers without a scene file).
 DemSettings dem_defaults();
+// [gas] likewise, dt the schema's time_step (gravity and threads are left
+// for the caller).
+GasSettings gas_defaults();
 
 }  // namespace ibdem

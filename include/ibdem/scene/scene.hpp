@@ -11,6 +11,7 @@
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/dem_settings.hpp"
 #include "ibdem/dem/material_table.hpp"
+#include "ibdem/gas/gas_solver.hpp"
 
 namespace ibdem {
 
@@ -33,24 +34,13 @@ struct SpeciesSpec {
   bool settle = false;
 };
 
-struct GasBoundarySpec {
-  std::string type = "wall";
-  double velocity = 0, pressure = 0, ramp_time = 0;
-  Vec3d wall_velocity{};  // "wall": the wall slides at this velocity
-};
-
 struct GasSpec {
   std::vector<int> cells;
-  double pressure = 101325, temperature = 293, molar_mass = 0.0288;
-  double viscosity = 1.8e-5, bulk_viscosity = 0, time_step = 1e-6;
+  double time_step = 0;       // requested; a run rounds it to whole DEM steps
+  GasSettings solver;         // [gas] and [gas.drive] as the solver takes them (dt, gravity, threads: the run's)
   drag::DragModel drag;
-  double tolerance = 1e-6;
-  int max_iterations = 50;
-  double divergence_residual = 1e-3;
-  std::array<GasBoundarySpec, 6> boundaries{};  // x_lower, x_upper, y_lower, ...
-  bool has_drive = false;
-  int drive_axis = 0;
-  double drive_superficial_velocity = 0;
+  std::array<GasBoundary, 6> boundaries{};  // x_lower, x_upper, y_lower, ...: walls where not given
+  bool has_drive() const { return solver.drive_axis >= 0; }
 };
 
 struct BodySpec {

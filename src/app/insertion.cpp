@@ -1,4 +1,4 @@
-#include "ibdem/dem/insertion.hpp"
+#include "ibdem/app/insertion.hpp"
 
 #include <algorithm>
 #include <cmath>

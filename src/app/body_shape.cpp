@@ -1,4 +1,4 @@
-#include "ibdem/geometry/body_shape.hpp"
+#include "ibdem/app/body_shape.hpp"
 
 #include <algorithm>
 
