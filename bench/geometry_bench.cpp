@@ -113,7 +113,7 @@ Built build_body(const Scene& s, const BodySpec& b, int repeat) {
 void probe_queries(const Scene& s, const BodySpec& b, int repeat) {
   double thickness = 0;
   for (const auto& p : s.probes)
-    if ((p.type == "annulus_void_fraction" || p.type == "residence_index") && p.body == b.name)
+    if ((p.kind == ProbeKind::AnnulusVoidFraction || p.kind == ProbeKind::ResidenceIndex) && p.body == b.name)
       thickness = std::max(thickness, p.thickness);
   if (!(thickness > 0)) return;
   const auto shape = make_body_shape(s, b, 0.1 * min_radius(s));
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   for (const char* f : {"scenes/pneumatic_conveying_mu005.toml", "scenes/fluidized_tube_static.toml"}) {
     const Scene s = load_scene(source + "/" + f);
     for (const BodySpec& b : s.bodies) {
-      if (!b.shape_type.empty()) continue;
+      if (b.shape != ShapeKind::Surface) continue;
       const Built g = build_body(s, b, f[7] == 'p' ? std::max(1, repeat / 3) : repeat);
       std::printf("  %-40s %-6s %8.2f s %9.2f MB\n    %s\n", f, b.name.c_str(), g.seconds, g.mb, g.describe.c_str());
       if (s.dimensions == 2) probe_queries(s, b, repeat);

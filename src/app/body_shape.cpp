@@ -12,11 +12,11 @@ namespace ibdem {
 std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec& b, double spacing) {
   std::unique_ptr<SolidShape> shape;
   const Vec<3> axis{{b.axis[0], b.axis[1], b.axis[2]}};
-  if (b.shape_type == "sphere")
+  if (b.shape == ShapeKind::Sphere)
     shape = make_sphere(b.radius);
-  else if (b.shape_type == "cylinder")
+  else if (b.shape == ShapeKind::Cylinder)
     shape = make_cylinder(b.radius, axis, b.length);
-  else if (b.shape_type == "box")
+  else if (b.shape == ShapeKind::Box)
     shape = make_box({{b.half_extents[0], b.half_extents[1], b.half_extents[2]}});
   else {
     // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
@@ -36,7 +36,7 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     if (D == 2) {
       double probe = 0;
       for (const ProbeSpec& p : s.probes)
-        if ((p.type == "annulus_void_fraction" || p.type == "residence_index") && p.body == b.name)
+        if ((p.kind == ProbeKind::AnnulusVoidFraction || p.kind == ProbeKind::ResidenceIndex) && p.body == b.name)
           probe = std::max(probe, p.thickness + 4 * h);
       // Affordable if every node of the grown box, as floats, fits in
       // kProbeBandBytes (an upper bound on the sampled blocks; the static
@@ -54,7 +54,7 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     // whole grid. Queries outside the crop go to the exact shape.
     Vec<3> lo{{-DistanceGrid::kUnbounded, -DistanceGrid::kUnbounded, -DistanceGrid::kUnbounded}};
     Vec<3> hi{{DistanceGrid::kUnbounded, DistanceGrid::kUnbounded, DistanceGrid::kUnbounded}};
-    if (b.motion == "fixed") {
+    if (b.motion.kind == BodyMotion::Kind::Fixed) {
       for (int k = 0; k < D; ++k) {
         double a = s.lower[k] - b.position[k], c = s.upper[k] - b.position[k];
         if (s.periodic[k]) {

@@ -427,9 +427,9 @@ void check_dim(const Scene& s, std::ostream& out) {
   if (s.bodies.empty()) out << "bodies     none (no immersed boundary)\n";
   for (const auto& b : s.bodies) {
     const BodyExtent e = body_extent(s, b);  // loads the surface; errors name the scene and the body
-    out << "body       " << b.name << ": " << e.description << (b.invert && b.shape_type.empty() ? ", inverted" : "")
-        << "; " << b.motion;
-    if (e.surface_speed > 0 && b.motion != "free") out << ", surface speed up to " << e.surface_speed << " m/s";
+    out << "body       " << b.name << ": " << e.description
+        << (b.invert && b.shape == ShapeKind::Surface ? ", inverted" : "") << "; " << motion_name(b.motion.kind);
+    if (e.surface_speed > 0 && b.motion.kind != BodyMotion::Kind::Free) out << ", surface speed up to " << e.surface_speed << " m/s";
     out << "\n";
   }
   out << "\n";

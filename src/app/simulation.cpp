@@ -187,24 +187,10 @@ void Simulation<D>::make_bodies() {
   if (!(rmin < 1e299)) rmin = 1e-4;
   bodies_.reserve(s_.bodies.size());
   for (const auto& b : s_.bodies) {
-    BodyMotion m;
-    if (b.motion == "sinusoidal") {
-      m.kind = BodyMotion::Kind::Sinusoidal;
-      m.direction = {{b.direction[0], b.direction[1], b.direction[2]}};
-      m.amplitude = b.amplitude;
-      m.frequency = b.frequency;
-    } else if (b.motion == "rotating") {
-      m.kind = BodyMotion::Kind::Rotating;
-      m.axis = {{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}};
-      m.angular_velocity = b.angular_velocity;
-    } else if (b.motion == "free") {
-      m.kind = BodyMotion::Kind::Free;
-      m.density = b.density;
-    }
     Vec<D> pos;
     for (int a = 0; a < D; ++a) pos[a] = b.position[a];
     try {
-      bodies_.emplace_back(b.name, make_body_shape(s_, b, 0.1 * rmin), m, b.material, pos, 1.0);
+      bodies_.emplace_back(b.name, make_body_shape(s_, b, 0.1 * rmin), b.motion, b.material, pos, 1.0);
     } catch (const InputError& e) {
       const std::string what = e.what();
       if (what.rfind(s_.file, 0) == 0) throw;

@@ -134,7 +134,7 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   BodyExtent e;
   std::shared_ptr<const SolidShape> shape;
   try {
-    if (b.shape_type.empty())
+    if (b.shape == ShapeKind::Surface)
       shape = make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"));
     else
       shape = make_body_shape(s, b, 1.0);
@@ -155,9 +155,13 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   }
   e.size = size < 1e299 ? size : 0.0;
   reach = std::sqrt(reach);
-  if (b.motion == "sinusoidal") e.surface_speed = 2 * M_PI * b.frequency * b.amplitude;  // Eqs. 30, 33
-  if (b.motion == "rotating") e.surface_speed = std::abs(b.angular_velocity) * reach;
-  if (b.motion == "free") e.surface_speed = 1.0;  // not known before the run: 1 m/s assumed
+  const BodyMotion& m = b.motion;
+  switch (m.kind) {
+    case BodyMotion::Kind::Fixed: break;
+    case BodyMotion::Kind::Sinusoidal: e.surface_speed = 2 * M_PI * m.frequency * m.amplitude; break;  // Eqs. 30, 33
+    case BodyMotion::Kind::Rotating: e.surface_speed = std::abs(m.angular_velocity) * reach; break;
+    case BodyMotion::Kind::Free: e.surface_speed = 1.0; break;  // not known before the run: 1 m/s assumed
+  }
   return e;
 }
 
@@ -170,7 +174,7 @@ void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const Bod
     h_min = std::min(h_min, h);
     h_max = std::max(h_max, h);
   }
-  if (e.surface_speed > 0 && b.motion != "free") {
+  if (e.surface_speed > 0 && b.motion.kind != BodyMotion::Kind::Free) {
     // The solid fraction is re-evaluated once per gas step: a surface that
     // jumps more than a cell leaves gas behind inside it (hard), more than
     // a tenth of a cell smears the virtual force (soft, below).

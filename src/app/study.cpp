@@ -248,7 +248,7 @@ StudyResult run_study(const StudyOptions& o, std::ostream& log) {
     std::string names;
     for (const auto& p : s.probes) {
       known = known || p.name == probe;
-      names += (names.empty() ? "" : ", ") + p.name + " (" + p.type + ")";
+      names += (names.empty() ? "" : ", ") + p.name + " (" + probe_kind(p.kind).name + ")";
     }
     if (!known)
       throw InputError("study: --metric " + o.metric + ": " + o.scene + " has no probe named '" + probe +

@@ -95,7 +95,7 @@ struct Annulus {
 template <int D>
 Annulus<D> make_annulus(const Scene& s, const ProbeSpec& ps, std::size_t b) {
   Annulus<D> a{b, ps.thickness, 0, false};
-  if (ps.split == "top_bottom") {
+  if (!ps.split_left_right) {
     a.split_axis = s.vertical_axis();
     a.first_is_upper = true;  // columns top, bottom
   } else {
@@ -249,11 +249,11 @@ std::vector<std::unique_ptr<Probe<D>>> make_body_probes(const Scene& s, const st
                                                         double depth) {
   std::vector<std::unique_ptr<Probe<D>>> out;
   for (const auto& ps : s.probes) {
-    if (ps.type == "body") {
+    if (ps.kind == ProbeKind::Body) {
       out.push_back(std::make_unique<BodyProbe<D>>(ps, body_index(s, ps, bodies)));
-    } else if (ps.type == "annulus_void_fraction") {
+    } else if (ps.kind == ProbeKind::AnnulusVoidFraction) {
       out.push_back(std::make_unique<AnnulusProbe<D>>(ps, make_annulus<D>(s, ps, body_index(s, ps, bodies)), depth, s));
-    } else if (ps.type == "residence_index") {
+    } else if (ps.kind == ProbeKind::ResidenceIndex) {
       out.push_back(std::make_unique<ResidenceProbe<D>>(ps, make_annulus<D>(s, ps, body_index(s, ps, bodies))));
     }
   }

@@ -102,20 +102,20 @@ std::vector<std::unique_ptr<Probe<D>>> make_gas_probes(const Scene& s, const Gas
   std::vector<std::unique_ptr<Probe<D>>> out;
   const auto& g = gas.grid();
   for (const auto& ps : s.probes) {
-    if (ps.type == "gas_point") {
+    if (ps.kind == ProbeKind::GasPoint) {
       for (int a = 0; a < D; ++a)
         if (ps.point[a] < s.lower[a] || ps.point[a] > s.upper[a])
           throw InputError(s.file + ": [[probes]] \"" + ps.name + "\" point: coordinate " + "xyz"[a] + " = " +
                            std::to_string(ps.point[a]) + " lies outside the domain");
       out.push_back(std::make_unique<GasPointProbe<D>>(ps, g));
-    } else if (ps.type == "pressure_drop") {
+    } else if (ps.kind == ProbeKind::PressureDrop) {
       const int a = ps.axis;
       for (double x : {ps.from, ps.to})
         if (x < s.lower[a] || x > s.upper[a])
           throw InputError(s.file + ": [[probes]] \"" + ps.name + "\" from/to: " + std::to_string(x) +
                            " lies outside the domain along " + "xyz"[a]);
       out.push_back(std::make_unique<PressureDropProbe<D>>(ps, g));
-    } else if (ps.type == "gas_mass") {
+    } else if (ps.kind == ProbeKind::GasMass) {
       out.push_back(std::make_unique<GasMassProbe<D>>(ps));
     }
   }

@@ -133,8 +133,7 @@ class VelocityHistogramProbe final : public Probe<D> {
     const Particles<D>& p = in.particles;
     if (t < this->spec_.from - in.time_tolerance || t > this->spec_.to + in.time_tolerance) return;
     if (sum_.empty()) sum_.assign(p.size(), 0.0);
-    const std::string& c = this->spec_.component;
-    const int axis = c == "x" ? 0 : c == "y" ? 1 : c == "z" ? 2 : -1;
+    const int axis = this->spec_.component;  // -1: the speed
     for (std::size_t i = 0; i < p.size(); ++i) sum_[p.id[i]] += axis >= 0 ? p.v[i][axis] : norm(p.v[i]);
     ++samples_;
   }
@@ -188,15 +187,15 @@ template <int D>
 std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std::size_t n) {
   std::vector<std::unique_ptr<Probe<D>>> out;
   for (const auto& ps : s.probes) {
-    if (ps.type == "trace") {
+    if (ps.kind == ProbeKind::Trace) {
       for (auto id : ps.ids)
         if (id < 0 || static_cast<std::size_t>(id) >= n)
           throw InputError(s.file + ": [[probes]] \"" + ps.name + "\" ids: particle id " + std::to_string(id) +
                            " does not exist; ids run from 0 to " + std::to_string(n - 1));
       out.push_back(std::make_unique<TraceProbe<D>>(ps));
-    } else if (ps.type == "relative_height") {
+    } else if (ps.kind == ProbeKind::RelativeHeight) {
       out.push_back(std::make_unique<RelativeHeightProbe<D>>(ps, s.vertical_axis()));
-    } else if (ps.type == "velocity_histogram") {
+    } else if (ps.kind == ProbeKind::VelocityHistogram) {
       out.push_back(std::make_unique<VelocityHistogramProbe<D>>(ps));
     }
   }

@@ -21,6 +21,12 @@ int Scene::material_index(const std::string& n) const {
   return -1;
 }
 
+const ProbeKindName& probe_kind(ProbeKind k) {
+  for (const auto& n : kProbeKinds)
+    if (n.kind == k) return n;
+  return kProbeKinds[0];
+}
+
 const ContactSpec* Scene::contact(int a, int b) const {
   for (const auto& c : contacts)
     if ((c.a == a && c.b == b) || (c.a == b && c.b == a)) return &c;
@@ -420,13 +426,16 @@ class Loader {
         if (auto tn = shape->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table os;
         TableReader rs(*shape, schema::table("bodies[].shape"), file_, where + " shape", os, type);
-        b.shape_type = rs.string("type");
-        if (b.shape_type == "sphere" || b.shape_type == "cylinder") b.radius = rs.number("radius");
-        if (b.shape_type == "cylinder") {
+        const std::string kind = rs.string("type");  // the schema's choices
+        b.shape = kind == "sphere" ? ShapeKind::Sphere : kind == "cylinder" ? ShapeKind::Cylinder : ShapeKind::Box;
+        if (b.shape != ShapeKind::Box) b.radius = rs.number("radius");
+        if (b.shape == ShapeKind::Cylinder) {
           b.axis = to3(rs.numbers("axis", 3));
+          if (b.axis[0] == 0 && b.axis[1] == 0 && b.axis[2] == 0)
+            rs.fail("axis", "must not be zero: the direction of the cylinder's axis, e.g. [0.0, 0.0, 1.0]");
           b.length = rs.number("length");
         }
-        if (b.shape_type == "box") {
+        if (b.shape == ShapeKind::Box) {
           b.half_extents = to3(rs.numbers("half_extents", 3));
           for (double h : b.half_extents)
             if (!(h > 0)) rs.fail("half_extents", "each half extent must be > 0 m");
@@ -436,29 +445,35 @@ class Loader {
       b.invert = r.boolean("invert");
       b.position = to3(r.numbers("position", s.dimensions));
       const toml::node* m = r.node("motion");
+      BodyMotion& mo = b.motion;
       if (!m || m->is_string()) {
-        b.motion = r.string("motion");
+        r.string("motion");  // "fixed", the only word the schema allows
+        mo.kind = BodyMotion::Kind::Fixed;
       } else if (m->is_table()) {
         std::string type;
         if (auto tn = m->as_table()->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table om;
         TableReader rm(*m->as_table(), schema::table("bodies[].motion"), file_, where + " motion", om, type);
-        b.motion = rm.string("type");
-        if (b.motion == "sinusoidal") {
-          b.direction = to3(rm.numbers("direction", s.dimensions));
-          if (b.direction[0] == 0 && b.direction[1] == 0 && b.direction[2] == 0)
-            rm.fail("direction", "must not be zero");
-          b.amplitude = rm.number("amplitude");
-          b.frequency = rm.number("frequency");
-        } else if (b.motion == "rotating") {
-          b.rotation_axis = to3(rm.numbers("axis", 3));
-          if (s.dimensions == 2 && (b.rotation_axis[0] != 0 || b.rotation_axis[1] != 0 || b.rotation_axis[2] == 0))
+        const std::string law = rm.string("type");  // the schema's choices
+        auto vec = [](const Vec3d& v) { return Vec<3>{{v[0], v[1], v[2]}}; };
+        if (law == "sinusoidal") {
+          mo.kind = BodyMotion::Kind::Sinusoidal;
+          const Vec3d dir = to3(rm.numbers("direction", s.dimensions));
+          if (dir[0] == 0 && dir[1] == 0 && dir[2] == 0) rm.fail("direction", "must not be zero");
+          mo.direction = vec(dir);
+          mo.amplitude = rm.number("amplitude");
+          mo.frequency = rm.number("frequency");
+        } else if (law == "rotating") {
+          mo.kind = BodyMotion::Kind::Rotating;
+          const Vec3d ax = to3(rm.numbers("axis", 3));
+          if (s.dimensions == 2 && (ax[0] != 0 || ax[1] != 0 || ax[2] == 0))
             rm.fail("axis", "a 2-D scene rotates bodies about z: use [0.0, 0.0, 1.0]");
-          if (b.rotation_axis[0] == 0 && b.rotation_axis[1] == 0 && b.rotation_axis[2] == 0)
-            rm.fail("axis", "must not be zero");
-          b.angular_velocity = rm.number("angular_velocity");
+          if (ax[0] == 0 && ax[1] == 0 && ax[2] == 0) rm.fail("axis", "must not be zero");
+          mo.axis = vec(ax);
+          mo.angular_velocity = rm.number("angular_velocity");
         } else {
-          b.density = rm.number("density");
+          mo.kind = BodyMotion::Kind::Free;
+          mo.density = rm.number("density");
           if (b.invert) r.fail("motion", "a container (invert = true) cannot move freely: it has no finite mass");
         }
         r.record("motion", std::move(om));
@@ -488,31 +503,34 @@ class Loader {
       for (const auto& other : s.probes)
         if (other.name == p.name) r.fail("name", "another probe has this name");
       if (p.name.empty() || p.name.find('/') != std::string::npos) r.fail("name", "must be a file name without '/'");
-      p.type = r.string("type");
+      type = r.string("type");  // the schema lists kProbeKinds
+      for (const auto& k : kProbeKinds)
+        if (type == k.name) p.kind = k.kind;
       p.interval = r.number("interval");
-      if (p.type == "trace") {
+      using K = ProbeKind;
+      if (p.kind == K::Trace) {
         p.ids = r.integers("ids");
         if (p.ids.empty()) r.fail("ids", "needs at least one particle id");
-      } else if (p.type == "relative_height") {
+      } else if (p.kind == K::RelativeHeight) {
         auto m = r.strings("materials");
         if (m.size() != 2) r.fail("materials", "needs exactly two material names");
         for (const auto& n : m) p.materials.push_back(material(r, "materials", n, s));
-      } else if (p.type == "velocity_histogram") {
-        p.component = r.string("component");
-        if (axis_index(p.component) >= s.dimensions && p.component != "magnitude")
-          r.fail("component", "this axis does not exist in a 2-D scene");
+      } else if (p.kind == K::VelocityHistogram) {
+        const std::string c = r.string("component");
+        p.component = c == "magnitude" ? -1 : axis_index(c);
+        if (p.component >= s.dimensions) r.fail("component", "this axis does not exist in a 2-D scene");
         p.bin_width = r.number("bin_width");
         p.from = r.number("from");
         if (p.from < 0 || p.from >= s.end_time) r.fail("from", "must be in [0, end_time)");
         p.to = r.number_opt("to").value_or(s.end_time);
         if (p.to <= p.from) r.fail("to", "must be later than from");
-      } else if (p.type == "pressure_drop") {
+      } else if (p.kind == K::PressureDrop) {
         p.axis = axis_index(r.string("axis"));
         p.from = r.number("from");
         p.to = r.number("to");
-      } else if (p.type == "gas_point") {
+      } else if (p.kind == K::GasPoint) {
         p.point = to3(r.numbers("point", s.dimensions));
-      } else if (p.type == "body" || p.type == "annulus_void_fraction" || p.type == "residence_index") {
+      } else if (p.kind == K::Body || p.kind == K::AnnulusVoidFraction || p.kind == K::ResidenceIndex) {
         p.body = r.string("body");
         bool known = false;
         std::string names;
@@ -523,12 +541,11 @@ class Loader {
         if (!known)
           r.fail("body", "no [[bodies]] table is named \"" + p.body + "\"; the bodies are: " +
                              (names.empty() ? "none" : names));
-        if (p.type != "body") p.thickness = r.number("thickness");
-        if (p.type == "annulus_void_fraction") p.split = r.string("split");
+        if (p.kind != K::Body) p.thickness = r.number("thickness");
+        if (p.kind == K::AnnulusVoidFraction) p.split_left_right = r.string("split") == "left_right";
       }
-      bool gas_probe = p.type == "gas_point" || p.type == "pressure_drop" || p.type == "gas_mass";
-      if (gas_probe && !root.contains("gas"))
-        r.fail("type", "\"" + p.type + "\" measures the gas, and this scene has no [gas] table");
+      if (probe_kind(p.kind).gas && !root.contains("gas"))
+        r.fail("type", "\"" + type + "\" measures the gas, and this scene has no [gas] table");
       s.probes.push_back(p);
       out.push_back(std::move(o));
     }
@@ -551,10 +568,9 @@ class Loader {
     const toml::table& t = root.contains("render") ? need_table(root, "render") : empty;
     TableReader r(t, schema::table("render"), file_, "[render]", out_table("render"));
     s.render.frames = r.boolean("frames");
-    s.render.color_by = r.string("color_by");
     s.render.bands = static_cast<int>(r.integer("bands"));
-    s.render.field = r.string("field");
-    s.render.arrows = static_cast<int>(r.integer("arrows"));
+    for (const char* k : {"color_by", "field"}) r.string(k);  // checked and resolved; `ibdem render` reads them
+    r.integer("arrows");
   }
 
   // Every material pair that can touch needs a [[contacts]] entry.

@@ -8,6 +8,7 @@
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/contact/contact_law.hpp"
 #include "ibdem/gas/boundary.hpp"
+#include "ibdem/scene/scene.hpp"
 
 namespace ibdem::schema {
 
@@ -68,6 +69,12 @@ template <typename Rows>
 std::vector<std::string> table_help(const Rows& rows) {
   std::vector<std::string> v;
   for (const auto& r : rows) v.push_back(r.help);
+  return v;
+}
+
+std::vector<std::string> probe_kind_names() {
+  std::vector<std::string> v;
+  for (const auto& k : kProbeKinds) v.push_back(k.name);
   return v;
 }
 
@@ -214,8 +221,7 @@ std::vector<TableSpec> build() {
   s.push_back({"probes[]", "What the run measures; each writes probes/<name>.csv.", {
       {"name", T::String, "-", "", any, {}, "name, also the CSV file name"},
       {"type", T::String, "-", "", any,
-       {"trace", "relative_height", "velocity_histogram", "body", "gas_point", "pressure_drop",
-        "gas_mass", "annulus_void_fraction", "residence_index"}, "what to measure"},
+       probe_kind_names(), "what to measure"},
       {"interval", T::Number, "s", "1e-3", non_negative, {}, "time between samples; 0 = every DEM step"},
       {"ids", T::IntegerArray, "-", "", any, {}, "particle ids", "", {"trace"}},
       {"materials", T::StringArray, "-", "", any, {}, "[first, second]: mean height of first minus second", "", {"relative_height"}},

@@ -21,10 +21,11 @@ Scene probe_scene(const std::string& type, const std::string& split = "top_botto
   s.gravity = {0, -9.81, 0};
   ProbeSpec p;
   p.name = type;
-  p.type = type;
+  for (const auto& k : kProbeKinds)
+    if (type == k.name) p.kind = k.kind;
   p.body = "tube";
   p.thickness = 1e-3;
-  p.split = split;
+  p.split_left_right = split == "left_right";
   p.interval = 0;
   s.probes.push_back(p);
   return s;

@@ -90,7 +90,7 @@ TEST_CASE("--set overrides change the parsed scene before validation", "[unit][s
   CHECK(s.gas->cells == std::vector<int>{40, 60});
   CHECK(s.bodies.at(0).radius == 2e-3);
   CHECK(s.contacts.at(1).params.damping == 0.05);
-  CHECK(s.render.color_by == "speed");  // a bare word is a string
+  CHECK(s.resolved_toml.find("color_by = 'speed'") != std::string::npos);  // a bare word is a string
   CHECK(s.end_time == 2e-3);
   // An element of an array of values, and a table the file does not have.
   const Scene e = load({"gas.cells.1=30", "output.interval=0.0"});

@@ -29,6 +29,17 @@ struct BodyMotion {
   double density = 0;           // free
 };
 
+// The scene's name of each motion law ([[bodies]] motion).
+inline const char* motion_name(BodyMotion::Kind k) {
+  switch (k) {
+    case BodyMotion::Kind::Fixed: return "fixed";
+    case BodyMotion::Kind::Sinusoidal: return "sinusoidal";
+    case BodyMotion::Kind::Rotating: return "rotating";
+    case BodyMotion::Kind::Free: return "free";
+  }
+  return "?";
+}
+
 template <int D>
 class RigidBody {
  public:

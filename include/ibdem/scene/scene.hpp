@@ -12,6 +12,7 @@
 #include "ibdem/dem/dem_settings.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/ibm/rigid_body.hpp"
 
 namespace ibdem {
 
@@ -43,44 +44,68 @@ struct GasSpec {
   bool has_drive() const { return solver.drive_axis >= 0; }
 };
 
+enum class ShapeKind { Surface, Sphere, Cylinder, Box };  // Surface: an STL file
+
 struct BodySpec {
   std::string name;
   int material = 0;
-  std::string surface, units = "m";
-  std::string shape_type;    // "" = STL surface
+  std::string surface, units;
+  ShapeKind shape = ShapeKind::Surface;
   double radius = 0, length = 0;
-  Vec3d axis{0, 0, 1}, half_extents{};
+  Vec3d axis{}, half_extents{};
   bool invert = false;
   Vec3d position{};
-  std::string motion = "fixed";   // fixed | sinusoidal | rotating | free
-  Vec3d direction{}, rotation_axis{0, 0, 1};
-  double amplitude = 0, frequency = 0, angular_velocity = 0, density = 0;
+  BodyMotion motion;          // the law, its direction and axis unit vectors
 };
 
+enum class ProbeKind {
+  Trace, RelativeHeight, VelocityHistogram, Body, GasPoint, PressureDrop, GasMass, AnnulusVoidFraction, ResidenceIndex
+};
+// The scene's name of each probe type, in the order the schema lists them;
+// `gas`: it measures the gas (a scene without [gas] cannot have it).
+struct ProbeKindName {
+  const char* name;
+  ProbeKind kind;
+  bool gas;
+};
+inline constexpr ProbeKindName kProbeKinds[] = {
+    {"trace", ProbeKind::Trace, false},
+    {"relative_height", ProbeKind::RelativeHeight, false},
+    {"velocity_histogram", ProbeKind::VelocityHistogram, false},
+    {"body", ProbeKind::Body, false},
+    {"gas_point", ProbeKind::GasPoint, true},
+    {"pressure_drop", ProbeKind::PressureDrop, true},
+    {"gas_mass", ProbeKind::GasMass, true},
+    {"annulus_void_fraction", ProbeKind::AnnulusVoidFraction, false},
+    {"residence_index", ProbeKind::ResidenceIndex, false},
+};
+const ProbeKindName& probe_kind(ProbeKind k);
+
 struct ProbeSpec {
-  std::string name, type;
-  double interval = 1e-3;
+  std::string name;
+  ProbeKind kind = ProbeKind::Trace;
+  double interval = 0;
   std::vector<std::int64_t> ids;
   std::vector<int> materials;
-  std::string component = "magnitude";
+  int component = -1;          // velocity_histogram: the axis, or -1 for the speed |v|
   double bin_width = 0, from = 0, to = 0;
   int axis = 0;
-  std::string body, split = "top_bottom";
+  std::string body;
+  bool split_left_right = false;  // annulus_void_fraction: halves left/right instead of top/bottom
   double thickness = 0;
   Vec3d point{};
 };
 
 struct OutputSpec {
-  double interval = 1e-3, checkpoint_interval = 0.01;
+  double interval = 0, checkpoint_interval = 0;
   bool contact_force = false, coordination_number = false;  // optional particle-frame arrays
 };
 
+// What a run uses of [render] (`ibdem render` reads the rest from the
+// resolved scene).
 struct RenderSpec {
   bool frames = false;
-  std::string color_by = "band";
-  int bands = 4;
-  std::string field = "void_fraction";
-  int arrows = 4;
+  int bands = 0;
 };
 
 struct Scene {
