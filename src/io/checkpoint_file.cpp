@@ -15,7 +15,7 @@ namespace ibdem {
 
 namespace {
 
-constexpr const char* kFormat = "ibdem checkpoint 1";
+constexpr const char* kFormat = "ibdem checkpoint 2";  // 2: ibdem 0.5 (output/, dem/contacts/)
 
 // FNV-1a, 64 bit.
 struct Hash {

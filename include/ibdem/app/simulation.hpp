@@ -70,11 +70,14 @@ class Simulation {
   int advance();
 
   DemSolver<D>& dem() { return *dem_; }
+  const DemSolver<D>& dem() const { return *dem_; }
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
+  const GasSolver<D>* gas() const { return gas_ ? gas_.get() : nullptr; }
   GasParticleCoupling<D>* coupling() { return coupling_ ? coupling_.get() : nullptr; }
   std::vector<RigidBody<D>>& bodies() { return bodies_; }
   const std::vector<RigidBody<D>>& bodies() const { return bodies_; }
   ImmersedBoundary<D>* ibm() { return ibm_ ? ibm_.get() : nullptr; }
+  const ImmersedBoundary<D>* ibm() const { return ibm_ ? ibm_.get() : nullptr; }
   const PeriodicFrame<D>& frame() const { return frame_; }
   // Simulated time since the end of set-up (s).
   double time() const { return static_cast<double>(steps_) * dt_; }
