@@ -93,8 +93,17 @@ foreach(sym ${IBDEM_GLX_SHIM})
 endforeach()
 # `ibdem render --backend egl` runs ibdem-render-egl (built beside ibdem):
 # glvnd's libOpenGL and libEGL instead of OSMesa, Mesa's surfaceless platform.
-find_package(OpenGL COMPONENTS OpenGL EGL)
-if(OpenGL_EGL_FOUND AND TARGET OpenGL::OpenGL)
+# scripts/install-deps.sh installs EGL: a build without it is an error
+# unless asked for (-DIBDEM_EGL=OFF), so that its tests never skip silently.
+option(IBDEM_EGL "Build the EGL render back end (ibdem-render-egl)" ON)
+if(IBDEM_EGL)
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  if(NOT (OpenGL_EGL_FOUND AND TARGET OpenGL::OpenGL))
+    message(FATAL_ERROR "IBDEM_EGL: EGL and glvnd's libOpenGL not found (scripts/install-deps.sh installs "
+                        "libegl-dev libopengl-dev libegl-mesa0); or configure with -DIBDEM_EGL=OFF")
+  endif()
+endif()
+if(IBDEM_EGL)
   add_executable(ibdem-render-egl src/render/egl_main.cpp src/render/egl_context.cpp src/render/glx_shim.cpp)
   target_link_libraries(ibdem-render-egl PRIVATE OpenGL::OpenGL OpenGL::EGL ibdem_render_frames)
   foreach(sym ${IBDEM_GLX_SHIM})

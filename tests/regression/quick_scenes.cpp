@@ -4,6 +4,7 @@
 // its analysis needs with sane values, and renders. Vacuum builds no gas.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +12,12 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 
 #include "csv_data.hpp"
 #include "ibdem/scene/loader.hpp"
@@ -168,14 +175,40 @@ TEST_CASE("quick vibrated beds: relative height in air and vacuum; vacuum builds
   }
 }
 
-TEST_CASE("quick pneumatic conveying: the velocity histogram sums to one", "[quick]") {
+TEST_CASE("quick pneumatic conveying: the velocity histogram is the frames' time-averaged velocities, binned",
+          "[quick]") {
+  // The probe averages each particle's axial velocity over its samples at
+  // 1, 2 and 3 ms (from = 1 ms, interval 1 ms); the frames are written at
+  // the same steps. Averaged and binned here from the frames, the fraction
+  // in every bin must be the probe's (1e-12: the same doubles, summed in
+  // another order).
   for (const std::string name : {"pneumatic_conveying_mu005", "pneumatic_conveying_mu03"}) {
     SECTION(name) {
       require_same_physics(name);
       const std::string out = run_quick(name);
-      double sum = 0;
-      for (double f : column(out, "velocity_histogram", "fraction")) sum += f;
-      CHECK(sum == Approx(1.0).epsilon(1e-9));
+      std::map<std::int64_t, double> sum;
+      for (int k : {1, 2, 3}) {
+        char frame[64];
+        std::snprintf(frame, sizeof frame, "frames/particles_%06d.vtu", k);
+        vtkNew<vtkXMLUnstructuredGridReader> r;
+        r->SetFileName((fs::path(out) / frame).c_str());
+        r->Update();
+        vtkPointData* pd = r->GetOutput()->GetPointData();
+        REQUIRE(pd->GetArray("velocity"));
+        for (vtkIdType i = 0; i < r->GetOutput()->GetNumberOfPoints(); ++i)
+          sum[static_cast<std::int64_t>(pd->GetArray("id")->GetTuple1(i))] += pd->GetArray("velocity")->GetComponent(i, 0) / 3;
+      }
+      const auto lower = column(out, "velocity_histogram", "bin_lower"), upper = column(out, "velocity_histogram", "bin_upper");
+      const auto fraction = column(out, "velocity_histogram", "fraction");
+      double total = 0;
+      for (std::size_t b = 0; b < lower.size(); ++b) {
+        double n = 0;
+        for (const auto& [id, v] : sum) n += v >= lower[b] && (v < upper[b] || b + 1 == lower.size());
+        INFO("bin " << lower[b] << " .. " << upper[b]);
+        CHECK(fraction[b] == Approx(n / sum.size()).margin(1e-12));
+        total += n;
+      }
+      CHECK(total == sum.size());  // and every particle has a bin
     }
   }
 }

@@ -3,7 +3,7 @@
 // finite results or a refusal / stop with a message that names the limit.
 // Cases covered elsewhere: particles at 10 m/s against a thin moving plate
 // (unit_body_contact "fast particles never enter a thin moving plate"); a
-// body moving more than a cell per gas step (unit_scene_errors "body input
+// body moving more than a cell per gas step (regression_scene_errors "body input
 // that cannot run is refused", gas_body_travel_*).
 #include <unistd.h>
 

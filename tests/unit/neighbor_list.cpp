@@ -82,4 +82,13 @@ TEST_CASE("cell sorting keeps every particle and groups them by cell", "[unit][n
   CHECK(seen.size() == p.size());
   p.permute(order);
   for (std::size_t i = 0; i < p.size(); ++i) CHECK(p.id[i] == order[i]);
+  // Grouped: along the new order the cells never decrease, so each cell's
+  // particles are contiguous; and there is more than one cell.
+  int cells = 1;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    INFO("particle " << i);
+    CHECK(nl.cell_index(p.x[i - 1]) <= nl.cell_index(p.x[i]));
+    cells += nl.cell_index(p.x[i - 1]) != nl.cell_index(p.x[i]);
+  }
+  CHECK(cells > 20);
 }

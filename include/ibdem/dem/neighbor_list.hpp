@@ -31,6 +31,8 @@ class NeighborList {
 
   // The order that sorts particles by cell (for locality); call before build.
   std::vector<std::uint32_t> cell_order(Particles<D>& p);
+  // The cell of a position inside the box (x fastest).
+  int cell_index(const Vec<D>& x) const { return cell_of(x); }
 
   std::size_t pair_count() const { return partner.size(); }
   // The periodic image shift of a pair's partner, from its code (a table

@@ -14,7 +14,7 @@ fs::path scene_with_frames(const fs::path& root) {
   fs::remove_all(root);
   fs::create_directories(root);
   const fs::path scene = root / "scene.toml";
-  std::ofstream(scene) << slurp(std::string(IBDEM_TEST_DATA) + "/unit/render_scene.toml")
+  std::ofstream(scene) << slurp(std::string(IBDEM_TEST_DATA) + "/regression/render_scene.toml")
                        << "\n[render]\nframes = true\ncolor_by = \"material\"\n";
   return scene;
 }

@@ -115,10 +115,13 @@ TEST_CASE("render baselines: osmesa", "[unit][render]") {
 }
 
 TEST_CASE("render baselines: egl gives the same images", "[unit][render]") {
-  if (!fs::exists(fs::path(IBDEM_BINARY).parent_path() / "ibdem-render-egl")) {
-    WARN("ibdem-render-egl not built: EGL not compared");
+  if (!IBDEM_EGL_BUILT) {  // configured with -DIBDEM_EGL=OFF, on purpose
+    WARN("built with IBDEM_EGL=OFF: EGL not compared");
     return;
   }
+  // Built with EGL (the default, which the install script provides): the
+  // helper must be there.
+  REQUIRE(fs::exists(fs::path(IBDEM_BINARY).parent_path() / "ibdem-render-egl"));
   for (const Case& c : kCases) compare(c, "egl");
 }
 

@@ -16,7 +16,7 @@ const fs::path& pipe_run() {
   static const fs::path dir = [] {
     fs::remove_all("render_3d");
     fs::create_directories("render_3d");
-    const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene_3d.toml";
+    const std::string scene = std::string(IBDEM_TEST_DATA) + "/regression/render_scene_3d.toml";
     REQUIRE(run("run " + scene + " --out render_3d/run --threads 1 --quiet", "render_3d/run_log.txt") == 0);
     return fs::path("render_3d/run");
   }();

@@ -279,7 +279,7 @@ TEST_CASE("plot a velocity histogram: bars of one run, steps of two", "[unit][pl
 
 TEST_CASE("plot every probe of a real run", "[unit][plots]") {
   fs::remove_all(kRoot / "real");
-  const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/plot_scene.toml";
+  const std::string scene = std::string(IBDEM_TEST_DATA) + "/regression/plot_scene.toml";
   auto r = run_ibdem("run " + scene + " --out " + (kRoot / "real").string() + " --threads 1 --quiet");
   INFO(r.out);
   REQUIRE(r.code == 0);

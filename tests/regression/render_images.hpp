@@ -39,7 +39,7 @@ inline std::string slurp(const fs::path& p) {
 inline fs::path tiny_run_in(const fs::path& root) {
   fs::remove_all(root);
   fs::create_directories(root);
-  const std::string scene = std::string(IBDEM_TEST_DATA) + "/unit/render_scene.toml";
+  const std::string scene = std::string(IBDEM_TEST_DATA) + "/regression/render_scene.toml";
   const fs::path dir = root / "run";
   const int rc = run("run " + scene + " --out " + dir.string() + " --threads 1 --quiet", (root / "run_log.txt").string());
   if (rc != 0) throw std::runtime_error("ibdem run " + scene + " failed: " + slurp(root / "run_log.txt"));
