@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(ibdem VERSION 0.1.0 LANGUAGES C CXX
+project(ibdem VERSION 0.5.0 LANGUAGES C CXX
         DESCRIPTION "DEM-CFD with an immersed boundary method (Guo, Wu & Thornton 2013)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
