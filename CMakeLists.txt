@@ -28,6 +28,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CGAL 5.5 REQUIRED)
+# MPI (OpenMPI) and hypre's structured multigrid for the gas's linear systems.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE_struct_ls.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersCore
              RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources
              ChartsCore RenderingContext2D RenderingContextOpenGL2)
@@ -46,7 +50,8 @@ add_library(ibdem_core STATIC ${IBDEM_CORE_SOURCES})
 target_include_directories(ibdem_core PUBLIC include ${CMAKE_BINARY_DIR}/generated
                            PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(ibdem_core PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      Eigen3::Eigen)
+                      Eigen3::Eigen MPI::MPI_CXX PRIVATE ${HYPRE_LIBRARY})
+target_include_directories(ibdem_core PRIVATE ${HYPRE_INCLUDE_DIR})
 
 # Output for ParaView (VTK XML) and checkpoints (HDF5).
 file(GLOB_RECURSE IBDEM_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)

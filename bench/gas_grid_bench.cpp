@@ -1,11 +1,15 @@
-// Gas solver scaling: time per gas step, SIMPLE iterations, BiCGSTAB
-// iterations and time per unknown, for 2-D grids 64^2..512^2 and 3-D grids
+// Gas solver scaling: time per gas step, SIMPLE iterations, pressure-solve
+// and viscous-predictor iterations, time per unknown and iteration, and
+// the process's peak memory, for 2-D grids 64^2..512^2 and 3-D grids
 // 32^3..128^3 of the same physical box (a column 12.8 mm wide, a packed
 // lower half with the paper's drag, gas entering at 0.05 m/s at the
 // bottom, leaving at the top). Prints medians over the timed steps.
 //
 //   build/bench/ibdem_gas_bench [--max2d 512] [--max3d 128] [--steps 10] [--threads N]
+//                               [--solver multigrid|bicgstab] [--viscous implicit|explicit]
+//                               [--only2d N | --only3d N]   (one grid: its own peak memory)
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,7 +34,7 @@ double median(std::vector<double> v) {
 }
 
 template <int D>
-void run(int n, int steps, int threads) {
+void run(int n, int steps, int threads, LinearSolverKind solver, bool implicit) {
   const double L = 0.0128;
   std::array<int, D> cells{};
   std::array<double, D> lo{}, hi{};
@@ -46,6 +50,8 @@ void run(int n, int steps, int threads) {
   bc[2].velocity = 0.05;
   bc[3].type = GasFace::Outflow;
   GasSettings s = gas_defaults();
+  s.linear_solver = solver;
+  s.implicit_viscous = implicit;
   s.dt = 5e-6;
   s.gravity = {0, -9.81, 0};
   s.threads = threads;
@@ -71,7 +77,7 @@ void run(int n, int steps, int threads) {
   }
   const GasStepInput<D> in{&eps, &B, &S};
   for (int k = 0; k < 3; ++k) gas.step(in);  // warm up (start-up transient)
-  std::vector<double> ms, simple, lin, ns_per;
+  std::vector<double> ms, simple, lin, visc, ns_per;
   const GasTimings t0 = gas.timings();
   for (int k = 0; k < steps; ++k) {
     const auto a = std::chrono::steady_clock::now();
@@ -81,6 +87,7 @@ void run(int n, int steps, int threads) {
     ms.push_back(1e3 * sec);
     simple.push_back(st.iterations);
     lin.push_back(static_cast<double>(st.linear_iterations));
+    visc.push_back(static_cast<double>(st.viscous_iterations));
     const double lin_sec = gas.timings().linear - before.linear;
     if (st.linear_iterations > 0)
       ns_per.push_back(1e9 * lin_sec / (static_cast<double>(st.linear_iterations) * static_cast<double>(g.cells)));
@@ -93,33 +100,48 @@ void run(int n, int steps, int threads) {
     std::snprintf(grid, sizeof grid, "%d^2", n);
   else
     std::snprintf(grid, sizeof grid, "%d^3", n);
-  std::printf("%-7s %9zu %11.2f %8.1f %9.0f %12.2f %9.0f%% %9.0f%% %8.0f%% %8.0f%%\n", grid, g.cells, median(ms),
-              median(simple), median(lin), median(ns_per), 100 * (t1.momentum - t0.momentum) / tot,
-              100 * (t1.assembly - t0.assembly) / tot, 100 * (t1.linear - t0.linear) / tot,
-              100 * (t1.update - t0.update) / tot);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("%-7s %9zu %11.2f %8.1f %9.0f %9.0f %12.2f %9.0f%% %9.0f%% %8.0f%% %8.0f%% %9.0f\n", grid, g.cells,
+              median(ms), median(simple), median(lin), median(visc), median(ns_per),
+              100 * (t1.momentum - t0.momentum) / tot, 100 * (t1.assembly - t0.assembly) / tot,
+              100 * (t1.linear - t0.linear) / tot, 100 * (t1.update - t0.update) / tot, ru.ru_maxrss / 1024.0);
   std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int max2 = 512, max3 = 128, steps = 10, threads = omp_get_num_procs();
+  int max2 = 512, max3 = 128, steps = 10, threads = omp_get_num_procs(), only2 = 0, only3 = 0;
+  LinearSolverKind solver = LinearSolverKind::Multigrid;
+  bool implicit = false;  // the scene default
   for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i];
-    const int v = std::atoi(argv[i + 1]);
-    if (k == "--max2d") max2 = v;
-    else if (k == "--max3d") max3 = v;
-    else if (k == "--steps") steps = v;
-    else if (k == "--threads") threads = v;
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--max2d") max2 = std::atoi(v.c_str());
+    else if (k == "--max3d") max3 = std::atoi(v.c_str());
+    else if (k == "--steps") steps = std::atoi(v.c_str());
+    else if (k == "--threads") threads = std::atoi(v.c_str());
+    else if (k == "--only2d") only2 = std::atoi(v.c_str());
+    else if (k == "--only3d") only3 = std::atoi(v.c_str());
+    else if (k == "--solver" && (v == "multigrid" || v == "bicgstab"))
+      solver = v == "multigrid" ? LinearSolverKind::Multigrid : LinearSolverKind::Bicgstab;
+    else if (k == "--viscous" && (v == "implicit" || v == "explicit")) implicit = v == "implicit";
     else {
-      std::fprintf(stderr, "usage: %s [--max2d N] [--max3d N] [--steps N] [--threads N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--max2d N] [--max3d N] [--steps N] [--threads N] [--solver multigrid|bicgstab] "
+                           "[--viscous implicit|explicit] [--only2d N | --only3d N]\n", argv[0]);
       return 2;
     }
   }
   std::printf("gas step scaling: box 12.8 mm, dt 5e-6 s, packed lower half, inflow 0.05 m/s; %d threads, %d timed steps"
-              " (medians)\n", threads, steps);
-  std::printf("%-7s %9s %11s %8s %9s %12s %10s %10s %9s %9s\n", "grid", "cells", "ms/step", "SIMPLE", "BiCGSTAB",
-              "ns/unk/iter", "momentum", "assembly", "linear", "update");
-  for (int n = 64; n <= max2; n *= 2) run<2>(n, steps, threads);
-  for (int n = 32; n <= max3; n *= 2) run<3>(n, steps, threads);
+              " (medians); pressure solver %s, viscous %s\n", threads, steps,
+              solver == LinearSolverKind::Multigrid ? "multigrid" : "bicgstab", implicit ? "implicit" : "explicit");
+  std::printf("%-7s %9s %11s %8s %9s %9s %12s %10s %10s %9s %9s %9s\n", "grid", "cells", "ms/step", "SIMPLE", "pressure",
+              "viscous", "ns/unk/iter", "momentum", "assembly", "linear", "update", "peak MiB");
+  if (only2 || only3) {
+    if (only2) run<2>(only2, steps, threads, solver, implicit);
+    if (only3) run<3>(only3, steps, threads, solver, implicit);
+    return 0;
+  }
+  for (int n = 64; n <= max2; n *= 2) run<2>(n, steps, threads, solver, implicit);
+  for (int n = 32; n <= max3; n *= 2) run<3>(n, steps, threads, solver, implicit);
 }

@@ -8,6 +8,7 @@ pkgs=(
   libvtk9-dev libeigen3-dev libhdf5-dev libcgal-dev libgmp-dev libmpfr-dev
   libosmesa6-dev libegl-dev libgl-dev libopengl-dev libegl-mesa0
   catch2 libtomlplusplus-dev
+  libopenmpi-dev openmpi-bin libhypre-dev   # MPI and hypre: the gas's multigrid, domain decomposition
   python3   # tools/ (the analyses of docs/results.md) and their test
 )
 # Optional: LIGGGHTS for the side-by-side benchmark, ffmpeg for MP4 movies.

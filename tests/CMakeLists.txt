@@ -31,6 +31,7 @@ ibdem_test(unit_neighbor_list SOURCES unit/neighbor_list.cpp)
 ibdem_test(unit_contact_sums SOURCES unit/contact_sums.cpp)
 ibdem_test(unit_drag_laws SOURCES unit/drag_laws.cpp)
 ibdem_test(unit_velocity_histogram SOURCES unit/velocity_histogram.cpp)
+ibdem_test(unit_struct_system SOURCES unit/struct_system.cpp)
 ibdem_test(regression_scene_errors SOURCES regression/scene_errors.cpp)
 add_dependencies(regression_scene_errors ibdem)
 ibdem_test(verification_chung_ooi SOURCES verification/chung_ooi.cpp)
@@ -100,3 +101,14 @@ add_test(NAME tools_segregation_analysis
                  $<TARGET_FILE:ibdem> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOUT 300)
+ibdem_test(regression_gas_only SOURCES regression/gas_only.cpp TIMEOUT 900)
+add_dependencies(regression_gas_only ibdem)
+# The stiff viscous cases of issue 18 (known misses, docs/gas.md): hidden
+# tags of the verification executables, run with the validation label.
+add_test(NAME verification_stiff_viscous_channel COMMAND verification_gas_channel "[.stiff]"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME verification_stiff_viscous_couette COMMAND verification_rotating_couette "[.stiff]"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(verification_stiff_viscous_channel verification_stiff_viscous_couette
+                     PROPERTIES LABELS validation TIMEOUT 1800)
+ibdem_test(verification_cylinder_solvers SOURCES verification/cylinder_solvers.cpp LIBS ibdem_geometry TIMEOUT 900)

@@ -35,11 +35,11 @@ std::string vec_json(const Vec<D>& v) {
 template <int D>
 void write_report(const std::string& dir, const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& out,
                   const RunRecord& rec) {
-  const DemSolver<D>& dem = sim.dem();
   const GasSolver<D>* gas = sim.gas();
+  const bool dem = sim.has_particles();
   const double dt = sim.dem_time_step(), sim_time = static_cast<double>(rec.step) * dt;
   std::vector<std::string> warnings = rec.warnings;
-  const auto& tm = dem.timings();
+  const DemTimings tm = dem ? sim.dem().timings() : DemTimings{};
   const OutputTimings& ot = out.timings();
   Json::Object timings;
   timings.num("setup", rec.setup_wall).num("contacts", tm.contacts).num("neighbor", tm.neighbor)
@@ -54,10 +54,15 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
         .num("update", gt.update);
     timings.add("gas_phases", gas_phases.dump(4));
     const double n = gst.steps ? static_cast<double>(gst.steps) : 1.0;
+    const bool multigrid = s.gas->solver.linear_solver == LinearSolverKind::Multigrid;
     gas_json.integer("steps", static_cast<std::int64_t>(gst.steps))
+        .str("linear_solver", multigrid ? "multigrid (hypre PFMG + BiCGSTAB)" : "bicgstab (diagonal preconditioner)")
+        .str("viscous", s.gas->solver.implicit_viscous ? "implicit" : "explicit")
         .num("simple_iterations_mean", gst.simple_iterations / n)
         .integer("simple_iterations_max", gst.max_simple_iterations)
         .num("linear_iterations_mean", gst.linear_iterations / n)
+        .num("viscous_iterations_mean", gst.viscous_iterations / n)
+        .integer("linear_fallbacks", static_cast<std::int64_t>(gas->linear_fallbacks()))
         .num("residual_max", gst.max_residual)
         .integer("unconverged_steps", static_cast<std::int64_t>(gst.unconverged))
         .num("cfl_max", gst.max_cfl)
@@ -111,9 +116,9 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
       .integer("gas_steps", static_cast<std::int64_t>(gst.steps))
       .num("dem_time_step", dt);
   if (gas) r.num("gas_time_step", gas->dt()); else r.null("gas_time_step");
-  r.integer("particles", static_cast<std::int64_t>(dem.particles().size()))
+  r.integer("particles", static_cast<std::int64_t>(sim.particles().size()))
       .integer("cells", gas ? static_cast<std::int64_t>(gas->grid().cells) : 0)
-      .num("particle_steps_per_second", rec.loop_wall > 0 ? dem.particles().size() * steps_run / rec.loop_wall : 0);
+      .num("particle_steps_per_second", rec.loop_wall > 0 ? sim.particles().size() * steps_run / rec.loop_wall : 0);
   if (rec.resumed) r.num("resumed_from", static_cast<double>(rec.step0) * dt); else r.null("resumed_from");
   if (out.checkpoint_time() >= 0) r.num("checkpoint_time", out.checkpoint_time()); else r.null("checkpoint_time");
   // Relative change of the gas mass where no gas crosses the boundary.
@@ -121,10 +126,10 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
   else r.null("gas_mass_drift");
   r.integer("threads", rec.threads)
       .integer("frames", static_cast<std::int64_t>(out.frames()))
-      .integer("neighbor_builds", dem.neighbor_builds())
-      .integer("listed_pairs", static_cast<std::int64_t>(dem.listed_pairs()))
-      .integer("active_contacts", static_cast<std::int64_t>(dem.active_contacts()))
-      .num("kinetic_energy_final", dem.kinetic_energy())
+      .integer("neighbor_builds", dem ? sim.dem().neighbor_builds() : 0)
+      .integer("listed_pairs", dem ? static_cast<std::int64_t>(sim.dem().listed_pairs()) : 0)
+      .integer("active_contacts", dem ? static_cast<std::int64_t>(sim.dem().active_contacts()) : 0)
+      .num("kinetic_energy_final", dem ? sim.dem().kinetic_energy() : 0.0)
       .add("setup", setup.dump(2))
       .add("timings", timings.dump(2))
       .add("warnings", Json::array(warn_json))

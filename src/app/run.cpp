@@ -128,7 +128,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       rec.step += static_cast<std::uint64_t>(sim.advance());  // the paper's procedure, steps 1-9
       const double t = static_cast<double>(rec.step) * dt;
       out.after_step(t, rec.step < n_steps);
-      progress.update(t, rec.step, sim.dem().particles().size());
+      progress.update(t, rec.step, sim.particles().size());
     }
   } catch (const RunError& e) {
     rec.status = "failed";
@@ -136,7 +136,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   }
   const double sim_time = static_cast<double>(rec.step) * dt;
   rec.loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
-  progress.done(sim_time, rec.step, sim.dem().particles().size());
+  progress.done(sim_time, rec.step, sim.particles().size());
   // The state at the stop, before finish() (a histogram's file is written
   // from its sums and stays continuable); a failed run keeps its last good one.
   if (rec.status != "failed") {
@@ -172,7 +172,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
 
 template <int D>
 void check_dim(const Scene& s, std::ostream& out) {
-  const double dt = resolve_dem_time_step(s);
+  const double dt = resolve_time_step(s);
   std::vector<std::string> warnings;
   const auto limits = stability_limits(s, dt, warnings);
   out << "scene      " << s.name << " (" << s.file << ")\n"
@@ -184,6 +184,7 @@ void check_dim(const Scene& s, std::ostream& out) {
     if (s.periodic[k]) { out << " " << "xyz"[k]; any = true; }
   out << (any ? "" : " none") << "\n";
   out << "end_time   " << s.end_time << " s\n";
+  if (s.species.empty()) out << "particles  none (the gas alone: no DEM)\n";
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const auto& sp = s.species[k];
     out << "species " << k + 1 << "  " << s.materials[sp.material].name << ": ";
@@ -200,7 +201,10 @@ void check_dim(const Scene& s, std::ostream& out) {
     out << " cells of";
     for (int k = 0; k < D; ++k) out << (k ? " x " : " ") << (s.upper[k] - s.lower[k]) / gs.cells[k];
     const int sub = gas_substeps(s, dt);
-    out << " m; time step " << sub * dt << " s (" << sub << " DEM steps)\n";
+    out << " m; time step " << sub * dt << " s";
+    if (!s.species.empty()) out << " (" << sub << " DEM steps)";
+    out << "; pressure solver " << (gs.solver.linear_solver == LinearSolverKind::Multigrid ? "multigrid" : "bicgstab")
+        << "\n";
   } else {
     out << "gas        none (vacuum)\n";
   }

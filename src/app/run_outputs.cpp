@@ -23,7 +23,7 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
       on_frame_(o.on_frame) {
   half_step_ = 0.5 * sim.dem_time_step() * sim.dem_steps_per_gas_step();
   GasSolver<D>* gas = sim.gas();
-  probes_ = make_particle_probes<D>(s, sim.dem().particles().size());
+  probes_ = make_particle_probes<D>(s, sim.particles().size());
   for (auto& p : make_body_probes<D>(s, sim.bodies(), sim.slab_depth())) probes_.push_back(std::move(p));
   if (gas)
     for (auto& p : make_gas_probes<D>(s, *gas)) probes_.push_back(std::move(p));
@@ -47,7 +47,7 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
       gas_log_.open(log, std::ios::app);
     } else {
       gas_log_.open(log);
-      gas_log_ << "t,simple_iterations,residual,linear_iterations,cfl\n";
+      gas_log_ << "t,simple_iterations,residual,linear_iterations,cfl,viscous_iterations\n";
     }
     gas_log_ << std::setprecision(8);
   }
@@ -62,7 +62,7 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
 template <int D>
 void RunOutputs<D>::sample(double t, bool force) {
   const auto t0 = Clock::now();
-  const ProbeInput<D> in{sim_.dem().particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  const ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const double iv = probes_[k]->spec().interval;
     if (force || iv == 0 || t >= next_sample_[k] - half_step_) {
@@ -78,13 +78,15 @@ void RunOutputs<D>::sample(double t, bool force) {
 template <int D>
 void RunOutputs<D>::write_frame(double t) {
   const auto t0 = Clock::now();
-  const DemSolver<D>& dem = sim_.dem();
-  std::vector<Vec<D>> fc;
-  std::vector<int> z;
-  ParticleExtras<D> extras;
-  if (s_.output.contact_force) extras.contact_force = &(fc = dem.contact_force_sum());
-  if (s_.output.coordination_number) extras.coordination = &(z = dem.coordination_numbers());
-  frames_->write_particles(t, dem.particles(), extras);
+  if (sim_.has_particles()) {
+    const DemSolver<D>& dem = sim_.dem();
+    std::vector<Vec<D>> fc;
+    std::vector<int> z;
+    ParticleExtras<D> extras;
+    if (s_.output.contact_force) extras.contact_force = &(fc = dem.contact_force_sum());
+    if (s_.output.coordination_number) extras.coordination = &(z = dem.coordination_numbers());
+    frames_->write_particles(t, dem.particles(), extras);
+  }
   if (const GasSolver<D>* gas = sim_.gas()) frames_->write_gas(t, *gas, sim_.ibm() ? &sim_.ibm()->cell_alpha() : nullptr);
   if (!sim_.bodies().empty()) frames_->write_bodies(t, sim_.bodies());
   if (on_frame_) on_frame_(dir_, frames_->frames() - 1, t);
@@ -97,7 +99,8 @@ template <int D>
 void RunOutputs<D>::after_step(double t, bool more) {
   if (const GasSolver<D>* gas = sim_.gas()) {
     const GasStepStats& g = gas->last();
-    gas_log_ << t << "," << g.iterations << "," << g.residual << "," << g.linear_iterations << "," << g.max_cfl << "\n";
+    gas_log_ << t << "," << g.iterations << "," << g.residual << "," << g.linear_iterations << "," << g.max_cfl << ","
+             << g.viscous_iterations << "\n";
     ++gas_log_rows_;
   }
   sample(t, false);
@@ -128,7 +131,7 @@ void RunOutputs<D>::checkpoint(double t) {
 
 template <int D>
 void RunOutputs<D>::finish(double t) {
-  const ProbeInput<D> in{sim_.dem().particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  const ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
   for (auto& p : probes_) {
     p->finish(t, in);
     p->flush();

@@ -62,7 +62,17 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
                          "\" (centre " + std::to_string(gap) + " m from its surface, radius " +
                          std::to_string(p.radius[i]) + " m); move it out of the body");
     }
-  dt_ = resolve_dem_time_step(s);
+  dt_ = resolve_time_step(s);
+  if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
+    depth_ = D == 2 ? s.depth.value_or(1.0) : 1.0;
+    for (auto& b : bodies_) b.set_slab_depth(depth_);
+    if (resume) {
+      for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].load_state(*resume, "bodies/" + bodies_[b].name() + "/");
+      steps_ = static_cast<std::uint64_t>(resume->integer("run/steps"));
+    }
+    if (s.gas) make_gas(resume);
+    return;
+  }
   Box box;
   box.lower = s.lower;
   box.upper = s.upper;
@@ -116,7 +126,8 @@ void Simulation<D>::save_state(StateWriter& w) const {
                                                static_cast<double>(g.simple_iterations),
                                                static_cast<double>(g.linear_iterations),
                                                static_cast<double>(g.max_simple_iterations), g.max_residual, g.max_cfl});
-  dem_->save_state(w);
+  w.scalar("run/gas_viscous_iterations", static_cast<double>(g.viscous_iterations));
+  if (dem_) dem_->save_state(w);
   for (const auto& b : bodies_) b.save_state(w, "bodies/" + b.name() + "/");
   if (gas_) gas_->save_state(w);
 }
@@ -138,7 +149,6 @@ GasGrid<D> gas_grid(const Scene& s, double mean_diameter) {
 template <int D>
 void Simulation<D>::make_gas(const StateReader* resume) {
   const GasSpec& gs = *s_.gas;
-  auto& p = dem_->particles();
   GasGrid<D> grid = gas_grid<D>(s_, depth_);  // 2-D: the particles' slab depth
   GasSettings gset = gs.solver;  // the scene's, and what the run decides:
   sub_ = gas_substeps(s_, dt_);
@@ -149,13 +159,14 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
-  coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag);
+  if (dem_) coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag);
+  else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
     ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
     ibm_->update(bodies_);
-    coupling_->set_solid_fraction(&ibm_->cell_alpha());
+    if (coupling_) coupling_->set_solid_fraction(&ibm_->cell_alpha());
   }
   if (resume) {  // the gas as it was; the particles' drag came with the DEM state
     gas_->load_state(*resume);
@@ -168,9 +179,16 @@ void Simulation<D>::make_gas(const StateReader* resume) {
     gas_stats_.max_simple_iterations = static_cast<int>(g[4]);
     gas_stats_.max_residual = g[5];
     gas_stats_.max_cfl = g[6];
+    if (resume->has("run/gas_viscous_iterations"))  // not in checkpoints of 0.5.0
+      gas_stats_.viscous_iterations = static_cast<std::uint64_t>(resume->scalar("run/gas_viscous_iterations"));
+    return;
+  }
+  if (!dem_) {
+    gas_->initialize(gas_only_eps_);
     return;
   }
   // The gas at rest over the (settled) bed, and the forces it exerts.
+  auto& p = dem_->particles();
   gas_->initialize(coupling_->void_fraction(p));
   coupling_->deposit_drag(p, *gas_);
   coupling_->particle_forces(p, *gas_, dem_->external_force());
@@ -180,10 +198,13 @@ template <int D>
 void Simulation<D>::make_bodies() {
   if (s_.bodies.empty()) return;
   // Distance-cache spacing for STL surfaces: a tenth of the smallest
-  // particle radius (interpolation error ~ spacing^2 x curvature).
+  // particle radius (interpolation error ~ spacing^2 x curvature); without
+  // particles, a tenth of the smallest gas cell.
   double rmin = 1e300;
   for (double r : species_min_radius(s_))  // inserted: mean - 3 std; files: their smallest
     if (r > 0) rmin = std::min(rmin, r);
+  if (s_.species.empty() && s_.gas)
+    for (int a = 0; a < D; ++a) rmin = std::min(rmin, (s_.upper[a] - s_.lower[a]) / s_.gas->cells[a]);
   if (!(rmin < 1e299)) rmin = 1e-4;
   bodies_.reserve(s_.bodies.size());
   for (const auto& b : s_.bodies) {
@@ -218,8 +239,8 @@ void Simulation<D>::move_bodies() {
 
 template <int D>
 void Simulation<D>::dem_step() {
-  move_bodies();  // 2. the bodies
-  dem_->step();   // 1. the particles (Eqs. 1-2)
+  move_bodies();           // 2. the bodies
+  if (dem_) dem_->step();  // 1. the particles (Eqs. 1-2)
   ++steps_;
 }
 
@@ -231,26 +252,31 @@ int Simulation<D>::advance() {
   }
   using Clock = std::chrono::steady_clock;
   for (int k = 0; k < sub_; ++k) dem_step();  // 1-2. particles and bodies, the gas's force held
-  auto& p = dem_->particles();
   if (ibm_) ibm_->update(bodies_);                 // alpha, U_obj at t^{n+1} (Eqs. 15, 17, 25-27), timed by the IBM
   auto t0 = Clock::now();
-  const auto& eps = coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
-  coupling_->deposit_drag(p, *gas_);             //    drag coefficients (Eqs. 5, 11)
+  GasStepInput<D> in{&gas_only_eps_};
+  if (dem_) {
+    auto& p = dem_->particles();
+    in.void_fraction = &coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
+    coupling_->deposit_drag(p, *gas_);               //    drag coefficients (Eqs. 5, 11)
+    in.drag_coefficient = &coupling_->drag_coefficient();
+    in.drag_source = &coupling_->drag_source();
+  }
   auto t1 = Clock::now();
-  GasStepInput<D> in{&eps, &coupling_->drag_coefficient(), &coupling_->drag_source()};
   if (ibm_) {
     in.solid_fraction = &ibm_->face_alpha();
     in.object_velocity = &ibm_->face_object_velocity();
   }
   const GasStepStats& st = gas_->step(in);         // 4-9. the gas (Eqs. 18-24, A1-A20)
   auto t2 = Clock::now();
-  coupling_->particle_forces(p, *gas_, dem_->external_force());  // Eq. 3 for the next steps
-  if (ibm_) ibm_->collect_forces(bodies_, *gas_);                 // Eqs. 28-29: - int f' dV
+  if (dem_) coupling_->particle_forces(dem_->particles(), *gas_, dem_->external_force());  // Eq. 3 for the next steps
+  if (ibm_) ibm_->collect_forces(bodies_, *gas_);                                         // Eqs. 28-29: - int f' dV
   auto t3 = Clock::now();
   auto& g = gas_stats_;
   ++g.steps;
   g.simple_iterations += static_cast<std::uint64_t>(st.iterations);
   g.linear_iterations += static_cast<std::uint64_t>(st.linear_iterations);
+  g.viscous_iterations += static_cast<std::uint64_t>(st.viscous_iterations);
   g.max_simple_iterations = std::max(g.max_simple_iterations, st.iterations);
   g.max_residual = std::max(g.max_residual, st.residual);
   g.max_cfl = std::max(g.max_cfl, st.max_cfl);

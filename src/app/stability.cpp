@@ -52,8 +52,11 @@ StepLimit rayleigh_limit(const Scene& s, const std::vector<double>& rmin) {
   return l;
 }
 
-double resolve_dem_time_step(const Scene& s) {
-  if (s.species.empty()) throw InputError(s.file + ": the scene has no [[particles]]");
+double resolve_time_step(const Scene& s) {
+  if (s.species.empty()) {
+    if (s.gas) return s.gas->time_step;  // the gas alone
+    throw InputError(s.file + ": the scene has neither [[particles]] nor [gas]: nothing to simulate");
+  }
   const StepLimit r = rayleigh_limit(s, species_min_radius(s));
   if (s.dem.auto_time_step) return s.dem.rayleigh_fraction * r.limit;
   if (s.dem.time_step > r.limit) {
@@ -69,9 +72,11 @@ double resolve_dem_time_step(const Scene& s) {
 std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<std::string>& warnings) {
   std::vector<StepLimit> out;
   const auto rmin = species_min_radius(s);  // reads particle files once
-  StepLimit r = rayleigh_limit(s, rmin);
-  r.used = dt;
-  out.push_back(r);
+  if (!s.species.empty()) {
+    StepLimit r = rayleigh_limit(s, rmin);
+    r.used = dt;
+    out.push_back(r);
+  }
 
   // Hertz contact time of each material pair at the highest expected
   // impact speed: the free-fall speed over the domain height, or the
@@ -224,13 +229,22 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
   if (d_max > h_min)
     warnings.push_back("[gas] cells: the smallest cell size " + num(h_min) + " m is below the largest particle diameter " +
                        num(d_max) + " m; the void fractions of Eq. 14 need cells larger than the particles");
-  // Explicit viscous term (forward Euler, central differences): the
-  // normal stress diffuses with (4/3 mu + mu_b) / rho.
+  // Viscous diffusion: the normal stress diffuses with (4/3 mu + mu_b) /
+  // rho. Explicit (forward Euler, central differences), its limit is hard;
+  // implicit, it is an accuracy note: above it the diffusion across a cell
+  // is resolved in fewer than one step (first order in time either way).
   {
+    const bool implicit = gs.solver.implicit_viscous;
     const double nu = (4.0 / 3.0 * gs.solver.viscosity + gs.solver.bulk_viscosity) / rho0;
     std::ostringstream d;
-    d << "explicit viscous diffusion, 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho = " << nu << " m2/s";
-    out.push_back({"gas_viscous_diffusion", 1 / (2 * nu * inv_h2), dt, true, d.str()});
+    d << (implicit ? "implicit" : "explicit") << " viscous diffusion, 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho = "
+      << nu << " m2/s" << (implicit ? " (implicit: an accuracy note, not a stability limit)" : "");
+    StepLimit l{"gas_viscous_diffusion", 1 / (2 * nu * inv_h2), dt, !implicit, d.str()};
+    if (implicit && l.violated())
+      warnings.push_back("gas time step " + num(dt) + " s is " + num(dt / l.limit) +
+                         " x the viscous diffusion time across a cell (" + num(l.limit) +
+                         " s): stable (implicit), but transients on the cell scale are smeared");
+    out.push_back(l);
   }
   // Explicit convection (TVD): CFL <= 1 (checked every gas step as well).
   // Expected speed: the fastest boundary or drive velocity, interstitial in a packed bed.

@@ -56,7 +56,68 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
     }
     std::sort(solved_[a].begin(), solved_[a].end());
   }
-  lin_ = std::make_unique<Linear>(*this);
+  StructBox<D> box;
+  for (int a = 0; a < D; ++a) {
+    box.hi[a] = g_.n[a] - 1;
+    box.periodic[a] = g_.periodic[a];
+  }
+  const std::size_t N = cells_.size();
+  pcoef_.assign(N * StructSystem<D>::kSlots, 0.0);
+  prhs_.assign(N, 0.0);
+  psol_.assign(N, 0.0);
+  pwarm_.assign(N, 0.0);
+  psys_ = make_struct_system<D>(s_.linear_solver, box, s_.threads);
+  if (s_.implicit_viscous) make_viscous_systems();
+}
+
+// The faces of component a that are unknowns of the viscous predictor:
+// the interior faces (1..n-1 along a walled axis, 0..n-1 along a periodic
+// one) of every interior cell row.
+template <int D>
+void GasSolver<D>::make_viscous_systems() {
+  for (int a = 0; a < D; ++a) {
+    ViscousSystem& vs = visc_[a];
+    StructBox<D> box;
+    for (int b = 0; b < D; ++b) {
+      box.lo[b] = b == a && !g_.periodic[a] ? 1 : 0;
+      box.hi[b] = b == a && !g_.periodic[a] ? g_.n[a] - 1 : g_.n[b] - 1;
+      box.periodic[b] = g_.periodic[b];
+    }
+    bool empty = false;
+    for (int b = 0; b < D; ++b) empty = empty || box.hi[b] < box.lo[b];
+    if (empty) continue;
+    std::array<int, D> ext{};
+    for (int b = 0; b < D; ++b) ext[b] = box.hi[b] - box.lo[b] + 1;
+    const std::size_t n = box.size();
+    vs.faces.resize(n);
+    vs.neighbor.assign(n * 2 * D, -1);
+    for (std::size_t q = 0; q < n; ++q) {
+      std::array<int, D> c{};
+      std::size_t r = q;
+      for (int b = 0; b < D; ++b) {
+        c[b] = static_cast<int>(r % static_cast<std::size_t>(ext[b]));
+        r /= static_cast<std::size_t>(ext[b]);
+      }
+      std::array<int, D> cell{};
+      for (int b = 0; b < D; ++b) cell[b] = c[b] + box.lo[b];
+      vs.faces[q] = g_.index(cell);
+      for (int b = 0; b < D; ++b)
+        for (int side = 0; side < 2; ++side) {
+          std::array<int, D> o = c;
+          o[b] += side ? 1 : -1;
+          if (o[b] < 0 || o[b] >= ext[b]) {
+            if (!box.periodic[b]) continue;
+            o[b] = (o[b] + ext[b]) % ext[b];
+          }
+          long idx = 0;
+          for (int e = D - 1; e >= 0; --e) idx = idx * ext[e] + o[e];
+          vs.neighbor[q * 2 * D + 2 * b + side] = idx;
+        }
+    }
+    for (auto* v : {&vs.rhs, &vs.u, &vs.diag_v, &vs.rhs_bc}) v->assign(n, 0.0);
+    vs.coef.assign(n * StructSystem<D>::kSlots, 0.0);
+    vs.sys = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::DiagonallyDominant);
+  }
 }
 
 template <int D>
@@ -465,6 +526,14 @@ void GasSolver<D>::check_finite() const {
       throw RunError(m.str());
     }
   }
+}
+
+template <int D>
+long GasSolver<D>::linear_fallbacks() const {
+  long n = psys_ ? psys_->fallbacks() : 0;
+  for (const auto& v : visc_)
+    if (v.sys) n += v.sys->fallbacks();
+  return n;
 }
 
 template class GasSolver<2>;

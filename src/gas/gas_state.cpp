@@ -32,7 +32,7 @@ void GasSolver<D>::save_state(StateWriter& w) const {
   w.integer("gas/steps", static_cast<std::int64_t>(steps_));
   w.array("gas/last_step", std::vector<double>{static_cast<double>(stats_.iterations), stats_.residual,
                                                static_cast<double>(stats_.linear_iterations), stats_.max_cfl});
-  w.array("gas/linear_warm_start", std::vector<double>(lin_->warm.data(), lin_->warm.data() + lin_->warm.size()));
+  w.array("gas/linear_warm_start", pwarm_);
 }
 
 template <int D>
@@ -50,10 +50,7 @@ void GasSolver<D>::load_state(const StateReader& r) {
   stats_.residual = st[1];
   stats_.linear_iterations = static_cast<long>(st[2]);
   stats_.max_cfl = st[3];
-  std::vector<double> warm;
-  r.array("gas/linear_warm_start", warm);
-  if (!warm.empty() && warm.size() != cells_.size()) r.fail("gas/linear_warm_start does not match the grid");
-  lin_->warm = Eigen::Map<const Eigen::VectorXd>(warm.data(), static_cast<Eigen::Index>(warm.size()));
+  r.array("gas/linear_warm_start", pwarm_, cells_.size());
   initialized_ = true;
 }
 

@@ -14,7 +14,9 @@
 //
 // Diffusion: the full Newtonian stress of Eq. 4 with constant viscosities,
 //   div tau = mu lap u + (mu_b + mu/3) grad(div u),
-// central differences (second order).
+// central differences (second order); with [gas] viscous = "implicit" only
+// its cross terms here, the rest at the predicted velocity
+// (viscous_predictor.cpp).
 #include <algorithm>
 #include <cmath>
 
@@ -45,6 +47,7 @@ inline double tvd_face(double F, double q0, double q1, double q2, double q3) {
 template <int D>
 void GasSolver<D>::momentum_terms() {
   const double mu = s_.viscosity, lambda = s_.bulk_viscosity + mu / 3;
+  const bool implicit = s_.implicit_viscous;
   for (int a = 0; a < D; ++a) {
     const std::ptrdiff_t sa = g_.stride[a];
     const double ha = g_.h[a];
@@ -82,15 +85,26 @@ void GasSolver<D>::momentum_terms() {
         div_hi += (u_[b][f + sb] - u_[b][f]) / g_.h[b];
         div_lo += (u_[b][f - sa + sb] - u_[b][f - sa]) / g_.h[b];
       }
-      const double divtau = mu * lap + lambda * (div_hi - div_lo) / ha;  // Eq. 4
       const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
+      if (implicit) {  // the cross terms only: the rest comes from implicit_viscous()
+        const double own = (ua[f + sa] - 2 * ua[f] + ua[f - sa]) / (ha * ha);
+        const double cross = lambda * ((div_hi - div_lo) / ha - own);
+        divtau_[a][f] = cross;
+        H_[a][f] = conv + ef * cross;
+        continue;
+      }
+      const double divtau = mu * lap + lambda * (div_hi - div_lo) / ha;  // Eq. 4
       divtau_[a][f] = divtau;
       H_[a][f] = conv + ef * divtau;  // Eq. 22 (eps_e div tau)
     }
-    // Pressure-boundary faces take the momentum terms of the face inside
-    // them (zero gradient): only their pressure gradient is their own.
+  }
+  if (implicit) implicit_viscous();
+  // Pressure-boundary faces take the momentum terms of the face inside
+  // them (zero gradient): only their pressure gradient is their own.
+  for (int a = 0; a < D; ++a) {
+    const std::ptrdiff_t sa = g_.stride[a];
     if (!g_.periodic[a])
-      for (std::size_t f : faces) {
+      for (std::size_t f : solved_[a]) {
         const int i = g_.coords(f)[a];
         if (i == 0 || i == g_.n[a]) {
           const std::size_t in = i == 0 ? f + sa : f - sa;

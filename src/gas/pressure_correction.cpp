@@ -1,10 +1,12 @@
 // Steps 5-6 of the procedure: the pressure-correction equation (Eqs.
-// A7-A20) for every interior cell, solved with BiCGSTAB (the system is not
-// symmetric once bodies move: the a'' terms, Eqs. A12-A18).
-#include <Eigen/Core>
+// A7-A20) for every interior cell, rows scaled by 1 / (eps_e M / RT) so
+// that p' is in Pa and the diagonal is about one, solved by the scene's
+// linear solver (struct_system.hpp; the system is not symmetric once
+// bodies move: the a'' terms, Eqs. A12-A18).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include "gas_internal.hpp"
 #include "ibdem/util/error.hpp"
@@ -15,9 +17,9 @@ template <int D>
 long GasSolver<D>::correct_pressure() {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  Linear& L = *lin_;
-  double* val = L.A.valuePtr();
-  std::fill(val, val + L.A.nonZeros(), 0.0);
+  constexpr int kSlots = StructSystem<D>::kSlots;  // O, then W and E of each axis
+  double* val = pcoef_.data();
+  std::fill(pcoef_.begin(), pcoef_.end(), 0.0);
   const double dt = s_.dt;
   const bool ibm = bodies_;
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(cells_.size());
@@ -47,7 +49,7 @@ long GasSolver<D>::correct_pressure() {
           diag += 2 * w * cf;  // fixed pressure on the face: p'_W = -p'_O
         else {
           diag += w * (cf - e);                                  // a'_W of Eq. A11 in a_O (Eq. A19)
-          val[L.pos[r][1 + 2 * a]] += scale * w * (-cf - e);     // a'_W + a''_W
+          val[r * kSlots + 1 + 2 * a] += scale * w * (-cf - e);  // a'_W + a''_W
         }
       }
       // Upper face: G = G* - c (p'_E - p'_O) + e (p'_O + p'_E), enters with +dt/h.
@@ -58,36 +60,38 @@ long GasSolver<D>::correct_pressure() {
           diag += 2 * w * cf;
         else {
           diag += w * (cf + e);                                  // a'_E of Eq. A13 in a_O
-          val[L.pos[r][2 + 2 * a]] += scale * w * (-cf + e);     // a'_E + a''_E
+          val[r * kSlots + 2 + 2 * a] += scale * w * (-cf + e);  // a'_E + a''_E
         }
       }
     }
-    val[L.pos[r][0]] += scale * diag;
-    L.b[r] = -resid_[c] * scale;  // b of Eq. A20, in Pa
+    val[r * kSlots] += scale * diag;
+    prhs_[r] = -resid_[c] * scale;  // b of Eq. A20, in Pa
   }
   const auto t1 = Clock::now();
   tm_.assembly += std::chrono::duration<double>(t1 - t0).count();
 
-  const double bnorm = L.b.norm();
+  double bnorm = 0;
+  for (double v : prhs_) bnorm += v * v;
+  bnorm = std::sqrt(bnorm);
   long iters = 0;
   if (bnorm > 0) {
-    // Solve to a hundredth of the SIMPLE tolerance, in Pa, per cell (rms),
-    // and by at least a factor 100.
-    const double target = 0.01 * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
-    L.solver.setTolerance(std::clamp(target / bnorm, 1e-14, 1e-2));
-    Eigen::setNbThreads(s_.threads);  // Eigen's own OpenMP: the run's --threads, not every core
-    L.solver.compute(L.A);
+    // Solve to linear_tolerance x the SIMPLE tolerance, in Pa, per cell
+    // (rms), and by at least a factor 100 (0.4's bound): the SIMPLE loop's
+    // next correction takes up what one solve leaves.
+    const double target = s_.linear_tolerance * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
     const bool first = stats_.iterations == 0;
-    if (first)
-      L.x = L.solver.solveWithGuess(L.b, L.warm);
-    else
-      L.x = L.solver.solveWithGuess(L.b, Eigen::VectorXd::Zero(N));
-    iters = static_cast<long>(L.solver.iterations());
-    if (!L.x.allFinite())
-      throw RunError("gas step " + std::to_string(steps_ + 1) +
-                     ": the pressure-correction solve (Eq. A10) gave non-finite values");
-    if (first) L.warm = L.x;
-    for (std::ptrdiff_t r = 0; r < N; ++r) pstar_[cells_[r]] += L.x[r];  // Eq. A5
+    // The first correction of a step starts from the last step's and builds
+    // the multigrid hierarchy anew; the others start from zero and reuse it.
+    if (first) psol_ = pwarm_;
+    else std::fill(psol_.begin(), psol_.end(), 0.0);
+    const double roundoff = 1e-14 * s_.pressure * std::sqrt(static_cast<double>(N));
+    iters = psys_->solve(pcoef_, prhs_, psol_, std::clamp(target / bnorm, 1e-14, 1e-2), roundoff, first);
+    for (double v : psol_)
+      if (!std::isfinite(v))
+        throw RunError("gas step " + std::to_string(steps_ + 1) +
+                       ": the pressure-correction solve (Eq. A10) gave non-finite values");
+    if (first) pwarm_ = psol_;
+    for (std::ptrdiff_t r = 0; r < N; ++r) pstar_[cells_[r]] += psol_[r];  // Eq. A5
     fill_cell_ghosts(pstar_, true);
   }
   tm_.linear += std::chrono::duration<double>(Clock::now() - t1).count();

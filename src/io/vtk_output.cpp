@@ -210,8 +210,10 @@ void FrameSeries::write_bodies(double t, const std::vector<RigidBody<D>>& bodies
     vel->InsertNextTuple(vv);
     index->InsertNextValue(bi);
     body_name->InsertNextValue(b.name());
-    const auto m = static_cast<std::size_t>(b.material());
-    mat_name->InsertNextValue(m < labels_.materials.size() ? labels_.materials[m] : std::to_string(m));
+    const int m = b.material();
+    mat_name->InsertNextValue(m < 0 ? std::string("none")
+                                    : static_cast<std::size_t>(m) < labels_.materials.size() ? labels_.materials[m]
+                                                                                              : std::to_string(m));
     return pts->InsertNextPoint(x[0], x[1], D == 2 ? 0.0 : x[2]);
   };
   for (std::size_t bi = 0; bi < bodies.size(); ++bi) {

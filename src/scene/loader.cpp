@@ -148,12 +148,13 @@ class Loader {
     wall_line_ = r.line("wall_material");
     bool any_wall = false;
     for (int k = 0; k < s.dimensions; ++k) any_wall |= !s.periodic[k];
-    if (any_wall && !wall_material_)
+    if (any_wall && !wall_material_ && root.contains("particles"))
       r.fail_table("the domain has walls (non-periodic faces) but no wall_material; add "
                    "wall_material = \"<material>\"");
   }
 
   void read_materials(const toml::table& root, Scene& s) {
+    if (!root.contains("materials") && !root.contains("particles") && !wall_material_) return;  // the gas alone
     const toml::table& mats = need_table(root, "materials");
     toml::table& out = out_table("materials");
     for (auto&& [k, v] : mats) {
@@ -348,6 +349,9 @@ class Loader {
     gs.tolerance = r.number("tolerance");
     gs.max_iterations = static_cast<int>(r.integer("max_iterations"));
     gs.divergence_residual = r.number("divergence_residual");
+    gs.linear_solver = r.string("linear_solver") == "bicgstab" ? LinearSolverKind::Bicgstab : LinearSolverKind::Multigrid;
+    gs.linear_tolerance = r.number("linear_tolerance");
+    gs.implicit_viscous = r.string("viscous") == "implicit";
     if (gs.divergence_residual < gs.tolerance)
       r.fail("divergence_residual", "must not be below tolerance (" + std::to_string(gs.tolerance) + ")");
     toml::table& gout = *out_.get("gas")->as_table();
@@ -411,7 +415,9 @@ class Loader {
       b.name = r.string("name");
       for (const auto& other : s.bodies)
         if (other.name == b.name) r.fail("name", "another body has this name");
-      b.material = material(r, "material", r.string("material"), s);
+      if (auto m = r.string_opt("material")) b.material = material(r, "material", *m, s);
+      else if (!s.species.empty()) r.fail_table("missing key 'material': the particles touch the body");
+      else b.material = -1;  // the gas alone: no contacts
       auto surface = r.string_opt("surface");
       const toml::table* shape = r.table("shape");
       if (surface.has_value() == (shape != nullptr)) r.fail_table("give exactly one of surface (an STL file) or shape");
@@ -546,6 +552,8 @@ class Loader {
       }
       if (probe_kind(p.kind).gas && !root.contains("gas"))
         r.fail("type", "\"" + type + "\" measures the gas, and this scene has no [gas] table");
+      if (probe_kind(p.kind).particles && s.species.empty())
+        r.fail("type", "\"" + type + "\" measures particles, and this scene has no [[particles]]");
       s.probes.push_back(p);
       out.push_back(std::move(o));
     }

@@ -167,6 +167,12 @@ std::vector<TableSpec> build() {
       {"tolerance", T::Number, "-", "1e-6", positive, {}, "continuity residual for the SIMPLE loop"},
       {"max_iterations", T::Integer, "-", "50", {1, 1.0e6}, {}, "SIMPLE iterations per gas step at most"},
       {"divergence_residual", T::Number, "-", "1e-3", positive, {}, "a gas step ending its SIMPLE loop above this continuity residual stops the run (diverging)"},
+      {"linear_solver", T::String, "-", "\"multigrid\"", any, {"multigrid", "bicgstab"},
+       "pressure-correction solver: hypre's PFMG multigrid preconditioning BiCGSTAB, or BiCGSTAB with a diagonal preconditioner (0.4's)"},
+      {"viscous", T::String, "-", "\"explicit\"", any, {"explicit", "implicit"},
+       "viscous diffusion: explicit (limited to h^2 / (2 nu D)), or implicit at a predicted velocity (no stability limit; above the explicit limit it leaves a steady error that grows with the step, docs/gas.md)"},
+      {"linear_tolerance", T::Number, "-", "0.01", {0.0, 1.0, true, false}, {},
+       "the pressure solve stops at a residual, in Pa per cell (rms), of linear_tolerance x tolerance x pressure"},
       {"boundaries", T::Table, "-", "none", any, {}, "boundary condition of each non-periodic face", "gas.boundaries"},
       {"drive", T::Table, "-", "none", any, {}, "periodic flow held at a mass flow rate", "gas.drive"},
   }});
@@ -193,7 +199,7 @@ std::vector<TableSpec> build() {
 
   s.push_back({"bodies[]", "A large solid object (LSO) of the immersed boundary method.", {
       {"name", T::String, "-", "", any, {}, "name, used by probes"},
-      {"material", T::String, "-", "", any, {}, "material (for particle contacts)"},
+      {"material", T::String, "-", "none", any, {}, "material (for particle contacts; required with [[particles]])"},
       {"surface", T::String, "-", "none", any, {}, "closed STL file, relative to the scene file"},
       {"units", T::String, "-", "\"m\"", any, {"m", "mm"}, "scale of the STL coordinates"},
       {"shape", T::Table, "-", "none", any, {}, "analytic shape instead of an STL surface", "bodies[].shape"},

@@ -26,7 +26,8 @@ struct CylinderFlowResult {
 
 inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, double t_end_convective, int threads,
                                         double cfl = 0.25, double length_d = 30, double height_d = 20,
-                                        double upstream_d = 8) {
+                                        double upstream_d = 8,
+                                        LinearSolverKind solver = LinearSolverKind::Multigrid) {
   const double D = 2e-3, U = 0.3, rho = 101325.0 * 0.0288 / (8.314472 * 293.0);
   const double h = D / cells_per_diameter;
   std::array<int, 2> n{static_cast<int>(std::lround(length_d * cells_per_diameter)),
@@ -39,6 +40,7 @@ inline CylinderFlowResult cylinder_flow(int cells_per_diameter, double re, doubl
   s.tolerance = 1e-7;
   s.max_iterations = 20;
   s.threads = threads;
+  s.linear_solver = solver;
   std::array<GasBoundary, 4> bc{};
   bc[0].type = GasFace::MassInflow;
   bc[0].velocity = U;

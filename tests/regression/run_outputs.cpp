@@ -264,7 +264,7 @@ interval = 1e-4
   CHECK(std::stod(line.substr(line.find(',') + 1)) == Approx(1.2 * 9.81 * 1.6e-3).epsilon(0.02));
   std::ifstream steps("run_outputs/gas/gas_steps.csv");
   std::getline(steps, line);
-  CHECK(line == "t,simple_iterations,residual,linear_iterations,cfl");
+  CHECK(line == "t,simple_iterations,residual,linear_iterations,cfl,viscous_iterations");
   rows = 0;
   while (std::getline(steps, line)) ++rows;
   CHECK(rows == 20);

@@ -137,10 +137,14 @@ TEST_CASE("a time step above the Rayleigh step is refused with the limit", "[uni
 
 TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
   const std::string gas = kBase + "\n[gas]\ncells = [4, 4]\n";
-  // gas time step above the viscous-diffusion limit of 0.5 mm cells (about 6e-3 s)
-  expect_error("gas_dt_viscous", gas + "time_step = 0.1\n", {"[gas] time_step", "gas_viscous_diffusion", "lower it below"},
-               "run");
-  expect_error("gas_dt_check", gas + "time_step = 0.1\n", {"gas_viscous_diffusion", "REFUSED"});
+  // gas time step above the viscous-diffusion limit of 0.5 mm cells (about
+  // 6e-3 s): a hard limit of the explicit viscous terms (the default);
+  // with the implicit ones the particles' drag relaxation refuses it.
+  const std::string gas_explicit = gas + "viscous = \"explicit\"\n";
+  expect_error("gas_dt_viscous", gas_explicit + "time_step = 0.1\n",
+               {"[gas] time_step", "gas_viscous_diffusion", "lower it below"}, "run");
+  expect_error("gas_dt_check", gas_explicit + "time_step = 0.1\n", {"gas_viscous_diffusion", "REFUSED"});
+  expect_error("gas_dt_implicit", gas + "viscous = \"implicit\"\ntime_step = 0.1\n", {"[gas] time_step", "gas_drag_relaxation_glass"}, "run");
   expect_error("gas_cells_count", kBase + "\n[gas]\ncells = [4, 4, 4]\n", {"[gas]", "cells", "2 cell counts"});
   expect_error("gas_cells_one", kBase + "\n[gas]\ncells = [1, 4]\n", {"cells", "at least 2 cells"}, "run");
   expect_error("gas_wall_normal",

@@ -294,12 +294,6 @@ depth = 1e-4
 wall_material = "glass"
 )" << kGlass
     << R"(
-[[particles]]
-material = "glass"
-count = 1
-diameter = 5e-6
-insert = { lower = [0.0004, 0.0], upper = [0.0006, 0.00001] }
-
 [gas]
 cells = [4, 40]
 time_step = 1e-5
@@ -357,12 +351,6 @@ gravity = [0.0, 0.0]
 depth = 1e-4
 wall_material = "glass"
 )") + kGlass + R"(
-[[particles]]
-material = "glass"
-count = 1
-diameter = 10e-6
-insert = { lower = [0.0095, 0.00001], upper = [0.0099, 0.00009] }
-
 [gas]
 cells = [40, 8]
 viscosity = 1.8e-4

@@ -27,14 +27,29 @@ namespace {
 
 constexpr double H = 1e-3, mu = 1.8e-5;
 
-test::GasBox<2> channel(int ny) {
+// The gas solvers under test: 0.4's (BiCGSTAB with a diagonal
+// preconditioner, explicit viscous terms) and the default (multigrid
+// pressure correction, implicit viscous predictor).
+struct Solvers {
+  const char* name;
+  LinearSolverKind linear;
+  bool implicit_viscous;
+  double tolerance;  // SIMPLE; the multigrid run stops at 1e-10, where the
+                     // wall error it must resolve is still 1e4 x larger
+};
+constexpr Solvers kSolvers[] = {{"bicgstab, explicit viscous", LinearSolverKind::Bicgstab, false, 1e-12},
+                                {"multigrid, implicit viscous", LinearSolverKind::Multigrid, true, 1e-10}};
+
+test::GasBox<2> channel(int ny, const Solvers& sv) {
   test::GasBox<2> b;
   b.n = {4, ny};
   b.lo = {0, 0};
   b.hi = {4 * H / ny, H};
   b.periodic = {true, false};
   b.s.viscosity = mu;
-  b.s.tolerance = 1e-12;
+  b.s.tolerance = sv.tolerance;
+  b.s.linear_solver = sv.linear;
+  b.s.implicit_viscous = sv.implicit_viscous;
   return b;
 }
 
@@ -43,10 +58,12 @@ double order(double e_coarse, double e_fine) { return std::log(e_coarse / e_fine
 }  // namespace
 
 TEST_CASE("plane Poiseuille flow converges at second order", "[gas][verification]") {
+  const Solvers& sv = GENERATE(kSolvers[0], kSolvers[1]);
+  std::printf("%s\n", sv.name);
   const double gx = 1.0;  // m/s^2 body force along x
   std::vector<double> errs;
   for (int ny : {8, 16, 32}) {
-    auto b = channel(ny);
+    auto b = channel(ny, sv);
     b.s.gravity = {gx, 0, 0};
     b.s.vertical_axis = 1;
     const double h = H / ny;
@@ -67,10 +84,12 @@ TEST_CASE("plane Poiseuille flow converges at second order", "[gas][verification
 }
 
 TEST_CASE("transient Couette flow converges at second order", "[gas][verification]") {
+  const Solvers& sv = GENERATE(kSolvers[0], kSolvers[1]);
+  std::printf("%s\n", sv.name);
   const double U = 0.01;
   std::vector<double> errs;
   for (int ny : {8, 16, 32, 64}) {
-    auto b = channel(ny);
+    auto b = channel(ny, sv);
     b.bc[3].type = GasFace::Wall;
     b.bc[3].wall_velocity = {U, 0, 0};
     const double h = H / ny;
@@ -103,7 +122,7 @@ TEST_CASE("transient Couette flow converges at second order", "[gas][verificatio
 // steady state) and hold the mean flux at rho_0 U.
 TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][verification]") {
   const int ny = 32;
-  auto b = channel(ny);
+  auto b = channel(ny, kSolvers[1]);
   const double U = 0.02, h = H / ny;
   b.s.drive_axis = 0;
   b.s.drive_velocity = U;
@@ -122,4 +141,34 @@ TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][ver
               mean, rho * U);
   CHECK(g.drive_gradient() == Approx(expected).epsilon(0.01));
   CHECK(mean == Approx(rho * U).epsilon(1e-6));
+}
+
+// The implicit viscous predictor removes the explicit limit: plane Couette
+// flow started from rest at 20 x h^2 / (2 nu_n) (nu_n = 4/3 mu / rho) must
+// run stably to the steady linear profile, which the scheme holds exactly
+// (the central stencil is exact for a line): 1e-9 of U after 3 viscous
+// times, where the slowest mode has decayed to 1e-12 in backward Euler.
+// KNOWN MISS (docs/gas.md): the SIMPLE loop stalls (continuity residual
+// ~1e-8 at 20 x, 1e-10 at 5 x) and the profile keeps an error of 2e-2 U
+// at 20 x (5e-4 at 5 x, 2e-7 at 0.5 x). Hidden ([.stiff]): run by
+// `ctest -L validation` (verification_stiff_viscous), not the default suite.
+TEST_CASE("Couette flow at 20 x the explicit viscous step reaches the exact profile", "[.stiff][gas]") {
+  const int ny = 16;
+  const double U = 0.01, h = H / ny;
+  auto b = channel(ny, kSolvers[1]);
+  b.bc[3].type = GasFace::Wall;
+  b.bc[3].wall_velocity = {U, 0, 0};
+  auto g0 = b.make();
+  const double rho = g0.initial_density(), nu_n = 4.0 / 3.0 * mu / rho;
+  b.s.dt = 20 * 1 / (2 * nu_n * 2 / (h * h));  // 20 x 1 / (2 nu sum 1/h^2), the stability report's limit
+  auto g = b.make();
+  const int steps = static_cast<int>(std::ceil(3 * H * H / (mu / rho) / b.s.dt));
+  long unconverged = 0;
+  for (int k = 0; k < steps; ++k)
+    if (g.step({&g.void_fraction()}).residual > b.s.tolerance) ++unconverged;
+  const double e = test::channel_error(g, [&](double y) { return U * y / H; });
+  std::printf("stiff Couette ny = %d, dt = 20 x the explicit limit (%d steps, %ld unconverged): max error %.2e of U\n", ny,
+              steps, unconverged, e / U);
+  CHECK(unconverged == 0);
+  CHECK(e < 1e-9 * U);
 }

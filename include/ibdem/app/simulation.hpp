@@ -25,7 +25,7 @@ namespace ibdem {
 // What the gas steps did, summed over the run.
 struct GasRunStats {
   std::uint64_t steps = 0, unconverged = 0;
-  std::uint64_t simple_iterations = 0, linear_iterations = 0;
+  std::uint64_t simple_iterations = 0, linear_iterations = 0, viscous_iterations = 0;
   int max_simple_iterations = 0;
   double max_residual = 0, max_cfl = 0;
   double coupling_seconds = 0, gas_seconds = 0;
@@ -69,7 +69,10 @@ class Simulation {
   // vacuum, one DEM step. Returns the DEM steps taken.
   int advance();
 
-  DemSolver<D>& dem() { return *dem_; }
+  // The particles (the DEM's, or none in a scene of the gas alone).
+  bool has_particles() const { return dem_ != nullptr; }
+  const Particles<D>& particles() const { return dem_ ? dem_->particles() : no_particles_; }
+  DemSolver<D>& dem() { return *dem_; }  // has_particles() only
   const DemSolver<D>& dem() const { return *dem_; }
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
   const GasSolver<D>* gas() const { return gas_ ? gas_.get() : nullptr; }
@@ -116,6 +119,8 @@ class Simulation {
   int sub_ = 1;
   GasRunStats gas_stats_;
   SetupReport setup_;
+  std::vector<double> gas_only_eps_;  // eps_e = 1: the void fraction without particles
+  Particles<D> no_particles_;
 };
 
 // The gas grid of a scene (2-D: slab depth = [domain] depth, or the mean

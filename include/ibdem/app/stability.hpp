@@ -22,13 +22,15 @@ std::vector<double> species_min_radius(const Scene& s);
 // Rayleigh time step of the stiffest smallest particle (Li et al. 2005).
 StepLimit rayleigh_limit(const Scene& s, const std::vector<double>& min_radius);
 
-// The DEM time step the scene uses: auto = rayleigh_fraction x Rayleigh;
-// a given step above the Rayleigh step is an InputError naming the limit.
-double resolve_dem_time_step(const Scene& s);
+// The time step of the scene's innermost loop: with particles the DEM's
+// (auto = rayleigh_fraction x Rayleigh; a given step above the Rayleigh
+// step is an InputError naming the limit); for the gas alone, [gas]
+// time_step. A scene with neither is an InputError.
+double resolve_time_step(const Scene& s);
 
-// Every limit, with the step used; soft limits that are violated go into
-// `warnings`.
-std::vector<StepLimit> stability_limits(const Scene& s, double dem_dt, std::vector<std::string>& warnings);
+// Every limit, with the step used (`dt` from resolve_time_step); soft
+// limits that are violated go into `warnings`.
+std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<std::string>& warnings);
 
 // InputError for the first hard limit the scene's steps exceed.
 void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits);

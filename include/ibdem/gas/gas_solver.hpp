@@ -32,6 +32,7 @@
 
 #include "ibdem/gas/boundary.hpp"
 #include "ibdem/gas/grid.hpp"
+#include "ibdem/gas/struct_system.hpp"
 #include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
@@ -47,6 +48,9 @@ struct GasSettings {
   double tolerance = 0;           // relative mass residual per cell for the SIMPLE loop
   int max_iterations = 0;
   double divergence_residual = 0; // above this after the loop: the step diverged, RunError
+  LinearSolverKind linear_solver = LinearSolverKind::Multigrid;
+  bool implicit_viscous = false;  // [gas] viscous: the viscous predictor (viscous_predictor.cpp), or explicit
+  double linear_tolerance = 0;    // the pressure solve's residual, as a fraction of tolerance x pressure
   std::array<double, 3> gravity{};
   int vertical_axis = 1;
   // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U (-1: none).
@@ -72,7 +76,8 @@ struct GasStepInput {
 struct GasStepStats {
   int iterations = 0;         // pressure corrections in this step
   double residual = 0;        // final relative continuity residual (max over cells)
-  long linear_iterations = 0; // BiCGSTAB iterations, summed over the corrections
+  long linear_iterations = 0; // Krylov iterations of the pressure solves, summed over the corrections
+  long viscous_iterations = 0; // Krylov iterations of the implicit viscous predictor, all components
   double max_cfl = 0;         // dt sum_a |u_a| / h_a, largest cell
 };
 
@@ -139,12 +144,17 @@ class GasSolver {
   double drive_gradient() const { return drive_dpdx_; }  // Pa/m along the drive axis
   std::uint64_t steps() const { return steps_; }
   const GasStepStats& last() const { return stats_; }
+  // Solves the multigrid gave back to the diagonally preconditioned
+  // BiCGSTAB (a residual that grew), pressure and viscous, since start.
+  long linear_fallbacks() const;
   const GasTimings& timings() const { return tm_; }
 
  private:
   // Eq. 22 without the particle force (the coupling gives B and S):
   // convection (TVD, van Leer), eps_e div tau, eps_e rho g, at solved faces.
   void momentum_terms();
+  // The implicit viscous terms at the predicted velocity, added to H.
+  void implicit_viscous();
   // G* from the current pressure (Eq. A6).
   void predict_fluxes();
   // Relative residual of Eq. A1 per cell; returns the largest.
@@ -190,8 +200,22 @@ class GasSolver {
   GasStepStats stats_;
   GasTimings tm_;
 
-  struct Linear;  // the Eigen system, kept between steps for its pattern and warm start
-  std::unique_ptr<Linear> lin_;
+  // The pressure-correction system (Eq. A10): its coefficients, right-hand
+  // side and solution per interior cell, the last step's first correction
+  // (the next step's first guess), and the solver.
+  std::vector<double> pcoef_, prhs_, psol_, pwarm_;
+  std::unique_ptr<StructSystem<D>> psys_;
+  // The implicit viscous predictor of each component: its unknown faces
+  // (storage indices, box order), their neighbours in the box (-1: beyond a
+  // wall), the rows, and what the boundaries add.
+  struct ViscousSystem {
+    std::unique_ptr<StructSystem<D>> sys;
+    std::vector<std::size_t> faces;
+    std::vector<long> neighbor;
+    std::vector<double> coef, rhs, u, diag_v, rhs_bc;
+  };
+  std::array<ViscousSystem, D> visc_;
+  void make_viscous_systems();
 };
 
 }  // namespace ibdem

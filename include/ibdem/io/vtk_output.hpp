@@ -9,6 +9,7 @@
 // never "appended": Debian 12's ParaView 5.11 cannot parse an
 // <AppendedData> section since the libexpat security update
 // (CVE-2023-52425; VTK issue 19258). docs/outputs.md lists every array.
+#include <algorithm>
 #include <array>
 #include <string>
 #include <utility>
@@ -54,7 +55,8 @@ class FrameSeries {
   // a body index per point.
   template <int D>
   void write_bodies(double t, const std::vector<RigidBody<D>>& bodies);
-  std::size_t frames() const { return particle_frames_; }
+  // Frames written (each of particles, gas and bodies the scene has, at one time).
+  std::size_t frames() const { return std::max({particle_frames_, gas_frames_, body_frames_}); }
   // Checkpoints: the frames listed so far. A resumed series continues the
   // numbering and the .pvd from there (later frames are overwritten).
   void save_state(StateWriter& w) const;

@@ -48,7 +48,7 @@ enum class ShapeKind { Surface, Sphere, Cylinder, Box };  // Surface: an STL fil
 
 struct BodySpec {
   std::string name;
-  int material = 0;
+  int material = -1;          // -1: none (a scene of the gas alone)
   std::string surface, units;
   ShapeKind shape = ShapeKind::Surface;
   double radius = 0, length = 0;
@@ -62,22 +62,23 @@ enum class ProbeKind {
   Trace, RelativeHeight, VelocityHistogram, Body, GasPoint, PressureDrop, GasMass, AnnulusVoidFraction, ResidenceIndex
 };
 // The scene's name of each probe type, in the order the schema lists them;
-// `gas`: it measures the gas (a scene without [gas] cannot have it).
+// what it measures: the gas (a scene without [gas] cannot have it), the
+// particles (nor one without [[particles]]).
 struct ProbeKindName {
   const char* name;
   ProbeKind kind;
-  bool gas;
+  bool gas, particles;
 };
 inline constexpr ProbeKindName kProbeKinds[] = {
-    {"trace", ProbeKind::Trace, false},
-    {"relative_height", ProbeKind::RelativeHeight, false},
-    {"velocity_histogram", ProbeKind::VelocityHistogram, false},
-    {"body", ProbeKind::Body, false},
-    {"gas_point", ProbeKind::GasPoint, true},
-    {"pressure_drop", ProbeKind::PressureDrop, true},
-    {"gas_mass", ProbeKind::GasMass, true},
-    {"annulus_void_fraction", ProbeKind::AnnulusVoidFraction, false},
-    {"residence_index", ProbeKind::ResidenceIndex, false},
+    {"trace", ProbeKind::Trace, false, true},
+    {"relative_height", ProbeKind::RelativeHeight, false, true},
+    {"velocity_histogram", ProbeKind::VelocityHistogram, false, true},
+    {"body", ProbeKind::Body, false, false},
+    {"gas_point", ProbeKind::GasPoint, true, false},
+    {"pressure_drop", ProbeKind::PressureDrop, true, false},
+    {"gas_mass", ProbeKind::GasMass, true, false},
+    {"annulus_void_fraction", ProbeKind::AnnulusVoidFraction, false, true},
+    {"residence_index", ProbeKind::ResidenceIndex, false, true},
 };
 const ProbeKindName& probe_kind(ProbeKind k);
 

@@ -1,0 +1,60 @@
+#pragma once
+// The linear systems of a gas step (the pressure correction of Eq. A10, the
+// implicit viscous predictor): one unknown per point of a box of the grid,
+// a (1 + 2D)-point stencil whose slots are O, -x, +x, -y, +y (, -z, +z).
+// The caller folds its boundary conditions into the rows; a neighbour
+// outside a non-periodic edge of the box has coefficient 0, across a
+// periodic one it is the point at the other edge.
+//
+// Two solvers ([gas] linear_solver): "multigrid", hypre's structured
+// multigrid PFMG on hypre's Struct interface, whose boxes are the ranks'
+// blocks of the grid: as the preconditioner of BiCGSTAB for the pressure
+// correction (the matrix is not symmetric where moving bodies add the a''
+// terms of Eqs. A12-A18), and V-cycles alone for the strongly diagonally
+// dominant viscous predictor (to 1e-13, where BiCGSTAB's recursive
+// residual would stall at ~1e-10 and leave noise in a flow that should be
+// exact); "bicgstab", Eigen's BiCGSTAB with a diagonal preconditioner (the
+// solver of ibdem 0.4, kept to compare).
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace ibdem {
+
+enum class LinearSolverKind { Multigrid, Bicgstab };
+enum class SystemKind { General, DiagonallyDominant };  // pressure correction; viscous predictor
+
+template <int D>
+struct StructBox {
+  std::array<int, D> lo{}, hi{};  // inclusive index range of the unknowns, per axis
+  std::array<bool, D> periodic{};
+  std::size_t size() const {
+    std::size_t n = 1;
+    for (int a = 0; a < D; ++a) n *= static_cast<std::size_t>(hi[a] - lo[a] + 1);
+    return n;
+  }
+};
+
+template <int D>
+class StructSystem {
+ public:
+  static constexpr int kSlots = 1 + 2 * D;
+  virtual ~StructSystem() = default;
+  // Solves A x = b to ||b - A x|| <= max(rel_tol ||b||, abs_tol), x holding
+  // the first guess (abs_tol: the residual round-off leaves, so that a tiny
+  // b does not ask for the impossible). A: kSlots coefficients per unknown, unknowns in box order (the
+  // first axis fastest). `new_matrix`: A changed since the last solve enough
+  // that the preconditioner is built anew (the multigrid hierarchy); else the
+  // last one serves. Returns the Krylov iterations.
+  virtual long solve(const std::vector<double>& a, const std::vector<double>& b, std::vector<double>& x,
+                     double rel_tol, double abs_tol, bool new_matrix) = 0;
+  // Solves the multigrid handed to the diagonally preconditioned BiCGSTAB
+  // because its own ended further from the solution than it started.
+  virtual long fallbacks() const { return 0; }
+};
+
+template <int D>
+std::unique_ptr<StructSystem<D>> make_struct_system(LinearSolverKind kind, const StructBox<D>& box, int threads,
+                                                    SystemKind system = SystemKind::General);
+
+}  // namespace ibdem
