@@ -26,7 +26,7 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
   }
   const std::size_t T = g_.total;
   // fprime_ and uf_ exist only with bodies.
-  for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_, &zero_}) f->assign(T, 0.0);
+  for (auto* f : {&p_, &rho_, &eps_, &eps_old_, &mass_, &mass_old_, &resid_, &pstar_, &dp_, &dp0_, &zero_}) f->assign(T, 0.0);
   for (int a = 0; a < D; ++a) {
     for (auto* f : {&u_[a], &G_[a], &Gn_[a], &H_[a], &gradp_[a], &divtau_[a], &dfac_[a]}) f->assign(T, 0.0);
     if (bodies_)
@@ -200,6 +200,27 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) co
   }
 }
 
+// The ghosts of dp = p* - p^n: copies (walls, periodic axes), or at a
+// fixed-pressure face dp0 - dp inside (p*_ghost = 2 p_b - p*_in).
+template <int D>
+void GasSolver<D>::fill_correction_ghosts() {
+  constexpr int G = GasGrid<D>::kGhost;
+  for (int b = 0; b < D; ++b) {
+    const int n = g_.n[b];
+    for (int side = 0; side < 2; ++side) {
+      const bool fixed_p = !g_.periodic[b] && bc_[2 * b + side].type == GasFace::Pressure;
+      for (int k = 1; k <= G; ++k) {
+        const int ghost = side == 0 ? -k : n - 1 + k;
+        const int src = g_.periodic[b] ? (side == 0 ? n - k : k - 1) : (side == 0 ? k - 1 : n - k);
+        detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
+          const std::size_t s = idx + (src - ghost) * g_.stride[b];
+          dp_[idx] = fixed_p ? dp0_[idx] - dp_[s] : dp_[s];
+        });
+      }
+    }
+  }
+}
+
 template <int D>
 void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const {
   constexpr int G = GasGrid<D>::kGhost;
@@ -312,6 +333,9 @@ const GasStepStats& GasSolver<D>::step(const GasStepInput<D>& in) {
 
   pstar_ = p_;
   fill_cell_ghosts(pstar_, true);
+  // dp = p* - p^n: 0 inside; in the ghosts of a fixed-pressure face, what a
+  // boundary pressure that moved since p^n's ghosts were set adds.
+  for (std::size_t k = 0; k < dp_.size(); ++k) dp0_[k] = dp_[k] = pstar_[k] - p_[k];
   for (int it = 0;; ++it) {
     t0 = Clock::now();
     predict_fluxes();                    // 4. G* from p* (Eq. A6)
@@ -385,7 +409,7 @@ void GasSolver<D>::predict_fluxes() {
       // Eq. A6 (momentum with the current pressure), gravity at p* so that
       // a gas at rest in hydrostatic balance stays at rest.
       const double base = Gn_[a][f] + dt * (H_[a][f] + Sa[f] + mf * ga) -
-                          dt * ef * ((pstar_[f] - pstar_[f - sa]) / ha + drive);
+                          dt * ef * ((p_[f] - p_[f - sa] + (dp_[f] - dp_[f - sa])) / ha + drive);
       if (ibm) {
         // Eqs. 21 + 24: G^{n+1} = (1 - alpha) G* + alpha eps_e rho U_obj, with
         // G* = d base the flux without the body (its drag at u_f = G* / (eps_e rho)).
@@ -421,7 +445,7 @@ double GasSolver<D>::continuity_residual() {
     double div = 0;
     for (int a = 0; a < D; ++a) div += (G_[a][c + g_.stride[a]] - G_[a][c]) / g_.h[a];
     // Eq. A1 with Eq. A8: eps_e^{n+1} rho(p*) - (eps_e rho)^n + dt div G*
-    const double r = eps_[c] * k_ * pstar_[c] - mass_old_[c] + dt * div;
+    const double r = (eps_[c] * k_ * p_[c] - mass_old_[c]) + eps_[c] * k_ * dp_[c] + dt * div;
     resid_[c] = r;
     worst = std::max(worst, std::abs(r) / mass_old_[c]);
   }

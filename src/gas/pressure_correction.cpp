@@ -91,8 +91,12 @@ long GasSolver<D>::correct_pressure() {
         throw RunError("gas step " + std::to_string(steps_ + 1) +
                        ": the pressure-correction solve (Eq. A10) gave non-finite values");
     if (first) pwarm_ = psol_;
-    for (std::ptrdiff_t r = 0; r < N; ++r) pstar_[cells_[r]] += psol_[r];  // Eq. A5
+    for (std::ptrdiff_t r = 0; r < N; ++r) {  // Eq. A5
+      pstar_[cells_[r]] += psol_[r];
+      dp_[cells_[r]] += psol_[r];
+    }
     fill_cell_ghosts(pstar_, true);
+    fill_correction_ghosts();
   }
   tm_.linear += std::chrono::duration<double>(Clock::now() - t1).count();
   return iters;

@@ -144,31 +144,41 @@ TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][ver
 }
 
 // The implicit viscous predictor removes the explicit limit: plane Couette
-// flow started from rest at 20 x h^2 / (2 nu_n) (nu_n = 4/3 mu / rho) must
-// run stably to the steady linear profile, which the scheme holds exactly
-// (the central stencil is exact for a line): 1e-9 of U after 3 viscous
-// times, where the slowest mode has decayed to 1e-12 in backward Euler.
-// KNOWN MISS (docs/gas.md): the SIMPLE loop stalls (continuity residual
-// ~1e-8 at 20 x, 1e-10 at 5 x) and the profile keeps an error of 2e-2 U
-// at 20 x (5e-4 at 5 x, 2e-7 at 0.5 x). Hidden ([.stiff]): run by
-// `ctest -L validation` (verification_stiff_viscous), not the default suite.
-TEST_CASE("Couette flow at 20 x the explicit viscous step reaches the exact profile", "[.stiff][gas]") {
+// flow started from rest at 20 x 1 / (2 nu_n sum 1/h^2) (nu_n = 4/3 mu /
+// rho, the stability report's limit) runs stably to the steady linear
+// profile, which the scheme holds exactly (the central stencil is exact
+// for a line; the slowest mode has decayed to 1e-12 after 3 viscous times
+// in backward Euler). What is left is set by the SIMPLE tolerance: the
+// pressure from the cell masses differs from p* by up to tolerance x p,
+// and its gradient drives the gas. Measured: the error is 1e4 x the
+// tolerance x U (9.8e-5 at 1e-8, 1.1e-6 at 1e-10, 1.25e-8 at 1e-12), so
+// at 1e-12 it must be below 1e-7 U (8 x the measured value) and fall by
+// at least 30 from 1e-10 (the ratio 100 of the tolerances, less margin).
+// Every step must converge: before p* - p^n was kept apart from p*, the
+// loop stalled at 1e-16 (c dt / h)^2 = 7e-9 and the error was 2e-2 U.
+TEST_CASE("Couette flow at 20 x the explicit viscous step reaches the exact profile", "[gas][verification]") {
   const int ny = 16;
   const double U = 0.01, h = H / ny;
-  auto b = channel(ny, kSolvers[1]);
-  b.bc[3].type = GasFace::Wall;
-  b.bc[3].wall_velocity = {U, 0, 0};
-  auto g0 = b.make();
-  const double rho = g0.initial_density(), nu_n = 4.0 / 3.0 * mu / rho;
-  b.s.dt = 20 * 1 / (2 * nu_n * 2 / (h * h));  // 20 x 1 / (2 nu sum 1/h^2), the stability report's limit
-  auto g = b.make();
-  const int steps = static_cast<int>(std::ceil(3 * H * H / (mu / rho) / b.s.dt));
-  long unconverged = 0;
-  for (int k = 0; k < steps; ++k)
-    if (g.step({&g.void_fraction()}).residual > b.s.tolerance) ++unconverged;
-  const double e = test::channel_error(g, [&](double y) { return U * y / H; });
-  std::printf("stiff Couette ny = %d, dt = 20 x the explicit limit (%d steps, %ld unconverged): max error %.2e of U\n", ny,
-              steps, unconverged, e / U);
-  CHECK(unconverged == 0);
-  CHECK(e < 1e-9 * U);
+  auto run = [&](double tolerance) {
+    auto b = channel(ny, kSolvers[1]);
+    b.s.tolerance = tolerance;
+    b.bc[3].type = GasFace::Wall;
+    b.bc[3].wall_velocity = {U, 0, 0};
+    auto g0 = b.make();
+    const double rho = g0.initial_density(), nu_n = 4.0 / 3.0 * mu / rho;
+    b.s.dt = 20 * 1 / (2 * nu_n * 2 / (h * h));
+    auto g = b.make();
+    const int steps = static_cast<int>(std::ceil(3 * H * H / (mu / rho) / b.s.dt));
+    long unconverged = 0;
+    for (int k = 0; k < steps; ++k)
+      if (g.step({&g.void_fraction()}).residual > b.s.tolerance) ++unconverged;
+    const double e = test::channel_error(g, [&](double y) { return U * y / H; });
+    std::printf("stiff Couette ny = %d, tolerance %.0e, dt = 20 x the explicit limit (%d steps, %ld unconverged): "
+                "max error %.2e of U\n", ny, tolerance, steps, unconverged, e / U);
+    CHECK(unconverged == 0);
+    return e;
+  };
+  const double e10 = run(1e-10), e12 = run(1e-12);
+  CHECK(e12 < 1e-7 * U);
+  CHECK(e10 / e12 > 30);
 }

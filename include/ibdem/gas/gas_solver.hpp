@@ -161,6 +161,7 @@ class GasSolver {
   double continuity_residual();
   // Builds Eq. A10 for p' and solves it; returns the BiCGSTAB iterations.
   long correct_pressure();
+  void fill_correction_ghosts();
   // The new state from the converged fluxes (and, if advance_mass, Eq. A1).
   void finish_step(bool advance_mass);
   void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const;
@@ -190,6 +191,10 @@ class GasSolver {
   GasStepInput<D> in_;
   std::vector<double> zero_;
   std::vector<double> p_, rho_, eps_, eps_old_, mass_, mass_old_, resid_, pstar_;
+  // p* - p^n, kept apart: at c dt / h >> 1 the corrections that close the
+  // mass balance fall below the last digit of p* (~1e5 Pa), and p* alone
+  // would leave a continuity floor of 1e-16 (c dt / h)^2 (docs/gas.md).
+  std::vector<double> dp_, dp0_;
   std::array<std::vector<double>, D> u_, G_, Gn_, H_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;
