@@ -103,9 +103,4 @@ add_test(NAME tools_segregation_analysis
 set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOUT 300)
 ibdem_test(regression_gas_only SOURCES regression/gas_only.cpp TIMEOUT 900)
 add_dependencies(regression_gas_only ibdem)
-# The stiff circular Couette case of issue 18 (a known miss, docs/gas.md):
-# a hidden tag of the verification executable, run with the validation label.
-add_test(NAME verification_stiff_viscous_couette COMMAND verification_rotating_couette "[.stiff]"
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(verification_stiff_viscous_couette PROPERTIES LABELS validation TIMEOUT 1800)
 ibdem_test(verification_cylinder_solvers SOURCES verification/cylinder_solvers.cpp LIBS ibdem_geometry TIMEOUT 900)

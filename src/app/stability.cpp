@@ -201,6 +201,7 @@ void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits) {
       const bool gas = l.name.rfind("gas_", 0) == 0;
       m << s.file << ": " << (gas ? "[gas] time_step" : "[dem] time_step") << " = " << l.used << " s is above the "
         << l.name << " limit " << l.limit << " s (" << l.detail << "); lower it below " << l.limit << " s";
+      if (l.name == "gas_viscous_diffusion") m << ", or set [gas] viscous = \"implicit\" (no stability limit, docs/gas.md)";
       throw InputError(m.str());
     }
 }

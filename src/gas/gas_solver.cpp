@@ -200,6 +200,25 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) co
   }
 }
 
+template <int D>
+void GasSolver<D>::rescale_blend() {
+  rescale_ = false;
+  if (!bodies_ || !s_.implicit_viscous) return;
+  double inv_h2 = 0;
+  for (int a = 0; a < D; ++a) inv_h2 += 1 / (g_.h[a] * g_.h[a]);
+  const double nu = (4.0 / 3.0 * s_.viscosity + s_.bulk_viscosity) / rho0_;
+  const double tau = 1 / (2 * nu * inv_h2);  // stability.cpp's gas_viscous_diffusion
+  const double r = s_.dt / tau;
+  if (!(r > 1)) return;
+  rescale_ = true;
+  for (int a = 0; a < D; ++a) {
+    const auto& al = alpha(a);
+    auto& out = alpha_eff_[a];
+    out.resize(al.size());
+    for (std::size_t k = 0; k < al.size(); ++k) out[k] = al[k] * r / (1 - al[k] + al[k] * r);
+  }
+}
+
 // The ghosts of dp = p* - p^n: copies (walls, periodic axes), or at a
 // fixed-pressure face dp0 - dp inside (p*_ghost = 2 p_b - p*_in).
 template <int D>
@@ -318,6 +337,7 @@ const GasStepStats& GasSolver<D>::step(const GasStepInput<D>& in) {
   if (bodies_ != (in.solid_fraction != nullptr) || (in.solid_fraction != nullptr) != (in.object_velocity != nullptr))
     throw std::logic_error("GasSolver::step: body inputs must match the solver's construction");
   in_ = in;
+  rescale_blend();
   const std::vector<double>& eps_e = *in.void_fraction;
   stats_ = {};
   eps_old_ = eps_;
@@ -417,7 +437,7 @@ void GasSolver<D>::predict_fluxes() {
         // u_f = G* / (eps_e rho), with no division by eps_e - alpha; the
         // particles feel u_f, the gas its drag at u_f, and the virtual force
         // is f' = (G^{n+1} - G*) / dt = alpha eps_e rho (U_obj - u_f) / dt (Eq. 24).
-        const double al = alpha(a)[f], U = uobj(a)[f];
+        const double al = blend(a)[f], U = uobj(a)[f];
         const double gstar = d * base;
         G_[a][f] = (1 - al) * gstar + al * mf * U;
         uf_[a][f] = gstar / mf;

@@ -40,7 +40,7 @@ long GasSolver<D>::correct_pressure() {
       // a'' of Eqs. A12-A18: the object's share of the face flux, alpha M/(2RT) eps_e U_obj (p_L + p_U)
       // (alpha and U_obj are read on face n of a periodic axis too: set it to face 0's values)
       auto object_term = [&](std::size_t f) {
-        return ibm ? 0.25 * alpha(a)[f] * (eps_[f - sa] + eps_[f]) * k_ * uobj(a)[f] : 0.0;
+        return ibm ? 0.25 * blend(a)[f] * (eps_[f - sa] + eps_[f]) * k_ * uobj(a)[f] : 0.0;
       };
       // Lower face: G = G* - c (p'_O - p'_W) + e (p'_W + p'_O), enters with -dt/h.
       if (!at_lo || bc_[2 * a].type == GasFace::Pressure) {

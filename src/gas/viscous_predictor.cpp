@@ -67,7 +67,7 @@ void GasSolver<D>::implicit_viscous() {
       double rhs = Gn_[a][f] / dt + H_[a][f] + Sa[f] + mf * s_.gravity[a] -
                    ef * ((p_[f] - p_[f - sa]) / g_.h[a] + drive) + rhs_bc;
       if (bodies_) {  // Eq. 21: the body's share of the face moves with it
-        const double al = alpha(a)[f];
+        const double al = blend(a)[f];
         for (int s = 0; s < kSlots; ++s) row[s] *= 1 - al;
         row[0] += al * mf / dt;
         rhs = (1 - al) * rhs + al * mf / dt * uobj(a)[f];

@@ -142,7 +142,7 @@ TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
   // with the implicit ones the particles' drag relaxation refuses it.
   const std::string gas_explicit = gas + "viscous = \"explicit\"\n";
   expect_error("gas_dt_viscous", gas_explicit + "time_step = 0.1\n",
-               {"[gas] time_step", "gas_viscous_diffusion", "lower it below"}, "run");
+               {"[gas] time_step", "gas_viscous_diffusion", "lower it below", "viscous = \"implicit\""}, "run");
   expect_error("gas_dt_check", gas_explicit + "time_step = 0.1\n", {"gas_viscous_diffusion", "REFUSED"});
   expect_error("gas_dt_implicit", gas + "viscous = \"implicit\"\ntime_step = 0.1\n", {"[gas] time_step", "gas_drag_relaxation_glass"}, "run");
   expect_error("gas_cells_count", kBase + "\n[gas]\ncells = [4, 4, 4]\n", {"[gas]", "cells", "2 cell counts"});

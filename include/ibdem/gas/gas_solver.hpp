@@ -186,6 +186,13 @@ class GasSolver {
   const std::vector<double>& S(int a) const { return in_.drag_source ? (*in_.drag_source)[a] : zero_; }
   const std::vector<double>& alpha(int a) const { return (*in_.solid_fraction)[a]; }
   const std::vector<double>& uobj(int a) const { return (*in_.object_velocity)[a]; }
+  // The alpha that blends the momentum with the body's (Eq. 21, the a'' of
+  // A12-A18, the viscous rows): alpha itself, or above the explicit viscous
+  // limit tau with implicit viscous terms alpha' with alpha' / (1 - alpha')
+  // = dt / tau alpha / (1 - alpha), which keeps the steady no-slip surface
+  // where Eq. 21 puts it at dt = tau (docs/gas.md).
+  const std::vector<double>& blend(int a) const { return rescale_ ? alpha_eff_[a] : alpha(a); }
+  void rescale_blend();
 
   bool bodies_ = false;
   GasStepInput<D> in_;
@@ -195,6 +202,8 @@ class GasSolver {
   // mass balance fall below the last digit of p* (~1e5 Pa), and p* alone
   // would leave a continuity floor of 1e-16 (c dt / h)^2 (docs/gas.md).
   std::vector<double> dp_, dp0_;
+  FaceFields<D> alpha_eff_;
+  bool rescale_ = false;
   std::array<std::vector<double>, D> u_, G_, Gn_, H_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;
