@@ -130,9 +130,45 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
       pair_limit(a, b.material, 0.0, s.materials[s.species[a].material].name + "-body " + b.name, e.surface_speed,
                  "_body_" + b.name);
     if (s.gas) body_gas_limits(s, dt, b, e, out, warnings);
+    body_outside_warning(s, b, e, warnings);
   }
   if (s.gas) gas_limits(s, dt, rmin, out, warnings);
   return out;
+}
+
+// A body whose solid never reaches the domain takes no part in the run
+// (no solid fraction, no contacts): almost always a wrong position or
+// units. Its box about the position, widened by the oscillation amplitude
+// (Eq. 30) or, turning, by its reach, must meet the domain on every axis.
+// A container (invert) is solid outside its surface: it always reaches.
+void body_outside_warning(const Scene& s, const BodySpec& b, const BodyExtent& e, std::vector<std::string>& warnings) {
+  if (b.invert) return;
+  double reach2 = 0;
+  for (int k = 0; k < s.dimensions; ++k)
+    reach2 += std::pow(std::max(std::abs(e.lower[k]), std::abs(e.upper[k])), 2);
+  const double reach = std::sqrt(reach2);
+  for (int k = 0; k < s.dimensions; ++k) {
+    if (e.upper[k] - e.lower[k] > 1e29) continue;  // unbounded along this axis
+    double lo = b.position[k] + e.lower[k], hi = b.position[k] + e.upper[k];
+    if (b.motion.kind == BodyMotion::Kind::Sinusoidal) {
+      const double n = std::sqrt(b.motion.direction[0] * b.motion.direction[0] +
+                                 b.motion.direction[1] * b.motion.direction[1] +
+                                 b.motion.direction[2] * b.motion.direction[2]);
+      const double w = n > 0 ? b.motion.amplitude * std::abs(b.motion.direction[k]) / n : 0.0;
+      lo -= w;
+      hi += w;
+    } else if (b.motion.kind == BodyMotion::Kind::Rotating) {
+      lo = b.position[k] - reach;
+      hi = b.position[k] + reach;
+    }
+    if (hi < s.lower[k] || lo > s.upper[k]) {
+      const char* ax = "xyz";
+      warnings.push_back(s.file + ": [[bodies]] \"" + b.name + "\" lies entirely outside the domain along " + ax[k] +
+                         " (its solid spans " + num(lo) + " ... " + num(hi) + " m, the domain " + num(s.lower[k]) +
+                         " ... " + num(s.upper[k]) + " m): it takes no part; check position and units");
+      return;
+    }
+  }
 }
 
 BodyExtent body_extent(const Scene& s, const BodySpec& b) {
@@ -150,6 +186,8 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   }
   e.description = shape->describe();
   const Vec<3> lo = shape->lower(), hi = shape->upper();
+  e.lower = lo;
+  e.upper = hi;
   double reach = 0, size = 1e300;
   for (int k = 0; k < s.dimensions; ++k) {
     const double ext = hi[k] - lo[k];

@@ -237,3 +237,23 @@ position = [0.001, 0.001]
                        "amplitude = 1e-4, frequency = 10000.0 }"),
                {"[gas] time_step", "gas_body_travel_tube", "lower it below"});
 }
+
+TEST_CASE("a body entirely outside the domain is warned about", "[unit][scene]") {
+  // The shipped cylinder placed in millimetres by mistake (16 m instead of
+  // 16 mm): check passes (it is not an error) but says so, naming the axis;
+  // where it belongs, and oscillating into the domain from outside, not.
+  const std::string scene = std::string(IBDEM_SOURCE_DIR) + "/scenes/cylinder_crossflow_2d.toml";
+  const CommandResult far = run_ibdem("check " + scene + " --set 'bodies.0.position=[16.0, 20.1]'");
+  INFO(far.out);
+  CHECK(far.code == 0);
+  CHECK(far.out.find("\"cylinder\" lies entirely outside the domain along x") != std::string::npos);
+  const CommandResult in = run_ibdem("check " + scene);
+  CHECK(in.code == 0);
+  CHECK(in.out.find("outside the domain") == std::string::npos);
+  const CommandResult swing =
+      run_ibdem("check " + scene + " --set 'bodies.0.position=[0.0625, 0.02]' --set "
+                "'bodies.0.motion={type=\"sinusoidal\", direction=[1.0, 0.0], amplitude=0.004, frequency=1.0}'");
+  INFO(swing.out);
+  CHECK(swing.code == 0);
+  CHECK(swing.out.find("outside the domain") == std::string::npos);
+}

@@ -1,6 +1,8 @@
 #pragma once
 // Time-step limits of a scene (report.json "stability", `ibdem check`).
 #include <string>
+
+#include "ibdem/util/vec.hpp"
 #include <vector>
 
 #include "ibdem/scene/scene.hpp"
@@ -48,9 +50,12 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& min_ra
 struct BodyExtent {
   double size = 0, surface_speed = 0;
   std::string description;  // the shape's describe()
+  Vec<3> lower{}, upper{};  // the shape's box about its origin (m; +-1e30 where unbounded)
 };
 BodyExtent body_extent(const Scene& s, const BodySpec& b);
 void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const BodyExtent& e, std::vector<StepLimit>& out,
                      std::vector<std::string>& warnings);
+// Warns when a body's solid never reaches the domain (position or units).
+void body_outside_warning(const Scene& s, const BodySpec& b, const BodyExtent& e, std::vector<std::string>& warnings);
 
 }  // namespace ibdem
