@@ -150,11 +150,10 @@ void body_outside_warning(const Scene& s, const BodySpec& b, const BodyExtent& e
   for (int k = 0; k < s.dimensions; ++k) {
     if (e.upper[k] - e.lower[k] > 1e29) continue;  // unbounded along this axis
     double lo = b.position[k] + e.lower[k], hi = b.position[k] + e.upper[k];
-    if (b.motion.kind == BodyMotion::Kind::Sinusoidal) {
-      const double n = std::sqrt(b.motion.direction[0] * b.motion.direction[0] +
-                                 b.motion.direction[1] * b.motion.direction[1] +
-                                 b.motion.direction[2] * b.motion.direction[2]);
-      const double w = n > 0 ? b.motion.amplitude * std::abs(b.motion.direction[k]) / n : 0.0;
+    if (b.motion.kind == BodyMotion::Kind::Sinusoidal) {  // direction as given (not normalised by the loader)
+      const Vec<3>& d = b.motion.direction;
+      const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double w = b.motion.amplitude * std::abs(d[k]) / n;  // n > 0: the loader refuses a zero direction
       lo -= w;
       hi += w;
     } else if (b.motion.kind == BodyMotion::Kind::Rotating) {
@@ -278,7 +277,9 @@ void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, 
     std::ostringstream d;
     d << (implicit ? "implicit" : "explicit") << " viscous diffusion, 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho = "
       << nu << " m2/s" << (implicit ? " (implicit: an accuracy note, not a stability limit)" : "");
-    StepLimit l{"gas_viscous_diffusion", 1 / (2 * nu * inv_h2), dt, !implicit, d.str()};
+    StepLimit l{"gas_viscous_diffusion",
+                viscous_diffusion_limit(gs.solver.viscosity, gs.solver.bulk_viscosity, rho0, inv_h2), dt, !implicit,
+                d.str()};
     if (implicit && l.violated())
       warnings.push_back("gas time step " + num(dt) + " s is " + num(dt / l.limit) +
                          " x the viscous diffusion time across a cell (" + num(l.limit) +

@@ -17,25 +17,7 @@ class EigenSystem final : public StructSystem<D> {
 
   EigenSystem(const StructBox<D>& box, int threads) : threads_(threads) {
     const std::size_t n = box.size();
-    std::array<int, D> ext{};
-    for (int a = 0; a < D; ++a) ext[a] = box.hi[a] - box.lo[a] + 1;
-    // Row r's neighbour along axis a, direction dir; -1 outside a non-periodic edge.
-    auto neighbor = [&](std::size_t r, int a, int dir) -> long {
-      std::array<int, D> c{};
-      std::size_t q = r;
-      for (int b = 0; b < D; ++b) {
-        c[b] = static_cast<int>(q % static_cast<std::size_t>(ext[b]));
-        q /= static_cast<std::size_t>(ext[b]);
-      }
-      c[a] += dir;
-      if (c[a] < 0 || c[a] >= ext[a]) {
-        if (!box.periodic[a]) return -1;
-        c[a] = (c[a] + ext[a]) % ext[a];
-      }
-      long idx = 0;
-      for (int b = D - 1; b >= 0; --b) idx = idx * ext[b] + c[b];
-      return idx;
-    };
+    auto neighbor = [&](std::size_t r, int a, int dir) { return box.neighbor(r, a, dir); };
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(n * kSlots);
     for (std::size_t r = 0; r < n; ++r) {

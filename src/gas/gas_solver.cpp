@@ -86,33 +86,16 @@ void GasSolver<D>::make_viscous_systems() {
     bool empty = false;
     for (int b = 0; b < D; ++b) empty = empty || box.hi[b] < box.lo[b];
     if (empty) continue;
-    std::array<int, D> ext{};
-    for (int b = 0; b < D; ++b) ext[b] = box.hi[b] - box.lo[b] + 1;
     const std::size_t n = box.size();
     vs.faces.resize(n);
     vs.neighbor.assign(n * 2 * D, -1);
     for (std::size_t q = 0; q < n; ++q) {
-      std::array<int, D> c{};
-      std::size_t r = q;
-      for (int b = 0; b < D; ++b) {
-        c[b] = static_cast<int>(r % static_cast<std::size_t>(ext[b]));
-        r /= static_cast<std::size_t>(ext[b]);
-      }
+      const std::array<int, D> c = box.coords(q);
       std::array<int, D> cell{};
       for (int b = 0; b < D; ++b) cell[b] = c[b] + box.lo[b];
       vs.faces[q] = g_.index(cell);
       for (int b = 0; b < D; ++b)
-        for (int side = 0; side < 2; ++side) {
-          std::array<int, D> o = c;
-          o[b] += side ? 1 : -1;
-          if (o[b] < 0 || o[b] >= ext[b]) {
-            if (!box.periodic[b]) continue;
-            o[b] = (o[b] + ext[b]) % ext[b];
-          }
-          long idx = 0;
-          for (int e = D - 1; e >= 0; --e) idx = idx * ext[e] + o[e];
-          vs.neighbor[q * 2 * D + 2 * b + side] = idx;
-        }
+        for (int side = 0; side < 2; ++side) vs.neighbor[q * 2 * D + 2 * b + side] = box.neighbor(q, b, side ? 1 : -1);
     }
     for (auto* v : {&vs.rhs, &vs.u, &vs.diag_v, &vs.rhs_bc}) v->assign(n, 0.0);
     vs.coef.assign(n * StructSystem<D>::kSlots, 0.0);
@@ -176,7 +159,7 @@ double GasSolver<D>::boundary_pressure(const GasBoundary& bc) const {
 }
 
 template <int D>
-void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const {
+void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc, const std::vector<double>* base) const {
   constexpr int G = GasGrid<D>::kGhost;
   for (int b = 0; b < D; ++b) {
     const int n = g_.n[b];
@@ -193,7 +176,7 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) co
         const double pb = fixed_p ? boundary_pressure(bc) : 0.0;
         detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
           const std::size_t s = idx + (src - ghost) * g_.stride[b];
-          f[idx] = fixed_p ? 2 * pb - f[s] : f[s];
+          f[idx] = fixed_p ? (base ? (*base)[idx] : 2 * pb) - f[s] : f[s];
         });
       }
     }
@@ -206,9 +189,7 @@ void GasSolver<D>::rescale_blend() {
   if (!bodies_ || !s_.implicit_viscous) return;
   double inv_h2 = 0;
   for (int a = 0; a < D; ++a) inv_h2 += 1 / (g_.h[a] * g_.h[a]);
-  const double nu = (4.0 / 3.0 * s_.viscosity + s_.bulk_viscosity) / rho0_;
-  const double tau = 1 / (2 * nu * inv_h2);  // stability.cpp's gas_viscous_diffusion
-  const double r = s_.dt / tau;
+  const double r = s_.dt / viscous_diffusion_limit(s_.viscosity, s_.bulk_viscosity, rho0_, inv_h2);
   if (!(r > 1)) return;
   rescale_ = true;
   for (int a = 0; a < D; ++a) {
@@ -216,27 +197,6 @@ void GasSolver<D>::rescale_blend() {
     auto& out = alpha_eff_[a];
     out.resize(al.size());
     for (std::size_t k = 0; k < al.size(); ++k) out[k] = al[k] * r / (1 - al[k] + al[k] * r);
-  }
-}
-
-// The ghosts of dp = p* - p^n: copies (walls, periodic axes), or at a
-// fixed-pressure face dp0 - dp inside (p*_ghost = 2 p_b - p*_in).
-template <int D>
-void GasSolver<D>::fill_correction_ghosts() {
-  constexpr int G = GasGrid<D>::kGhost;
-  for (int b = 0; b < D; ++b) {
-    const int n = g_.n[b];
-    for (int side = 0; side < 2; ++side) {
-      const bool fixed_p = !g_.periodic[b] && bc_[2 * b + side].type == GasFace::Pressure;
-      for (int k = 1; k <= G; ++k) {
-        const int ghost = side == 0 ? -k : n - 1 + k;
-        const int src = g_.periodic[b] ? (side == 0 ? n - k : k - 1) : (side == 0 ? k - 1 : n - k);
-        detail::for_each_in_plane(g_, b, ghost, [&](std::size_t idx) {
-          const std::size_t s = idx + (src - ghost) * g_.stride[b];
-          dp_[idx] = fixed_p ? dp0_[idx] - dp_[s] : dp_[s];
-        });
-      }
-    }
   }
 }
 

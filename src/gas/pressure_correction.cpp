@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "gas_internal.hpp"
 #include "ibdem/util/error.hpp"
@@ -96,7 +95,7 @@ long GasSolver<D>::correct_pressure() {
       dp_[cells_[r]] += psol_[r];
     }
     fill_cell_ghosts(pstar_, true);
-    fill_correction_ghosts();
+    fill_cell_ghosts(dp_, true, &dp0_);
   }
   tm_.linear += std::chrono::duration<double>(Clock::now() - t1).count();
   return iters;

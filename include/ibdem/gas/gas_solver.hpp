@@ -59,6 +59,13 @@ struct GasSettings {
   int threads = 1;
 };
 
+// The explicit viscous term's step limit (forward Euler, central
+// differences): 1 / (2 nu sum 1/h^2), nu = (4/3 mu + mu_b) / rho, the
+// normal stress's diffusivity. inv_h2: sum over the axes of 1 / h^2.
+inline double viscous_diffusion_limit(double mu, double mu_b, double rho, double inv_h2) {
+  return 1 / (2 * (4.0 / 3.0 * mu + mu_b) / rho * inv_h2);
+}
+
 template <int D>
 using FaceFields = std::array<std::vector<double>, D>;  // one value per storage index, per face component
 
@@ -161,10 +168,11 @@ class GasSolver {
   double continuity_residual();
   // Builds Eq. A10 for p' and solves it; returns the BiCGSTAB iterations.
   long correct_pressure();
-  void fill_correction_ghosts();
   // The new state from the converged fluxes (and, if advance_mass, Eq. A1).
   void finish_step(bool advance_mass);
-  void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc) const;
+  // pressure_bc: a fixed-pressure face's ghost is 2 p_b - f inside, or
+  // base - f inside where base is given (dp = p* - p^n: base = dp0_).
+  void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc, const std::vector<double>* base = nullptr) const;
   // A pressure face's value at the end of the step being computed (its ramp).
   double boundary_pressure(const GasBoundary& bc) const;
   void fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const;

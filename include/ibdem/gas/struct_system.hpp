@@ -33,6 +33,30 @@ struct StructBox {
     for (int a = 0; a < D; ++a) n *= static_cast<std::size_t>(hi[a] - lo[a] + 1);
     return n;
   }
+  // Point q's offsets from lo, per axis (box order: the first axis fastest).
+  std::array<int, D> coords(std::size_t q) const {
+    std::array<int, D> c{};
+    for (int a = 0; a < D; ++a) {
+      const auto e = static_cast<std::size_t>(hi[a] - lo[a] + 1);
+      c[a] = static_cast<int>(q % e);
+      q /= e;
+    }
+    return c;
+  }
+  // Point q's neighbour along axis a (dir -1 or +1), wrapped across a
+  // periodic edge; -1 beyond a non-periodic one.
+  long neighbor(std::size_t q, int a, int dir) const {
+    std::array<int, D> c = coords(q);
+    const int e = hi[a] - lo[a] + 1;
+    c[a] += dir;
+    if (c[a] < 0 || c[a] >= e) {
+      if (!periodic[a]) return -1;
+      c[a] = (c[a] + e) % e;
+    }
+    long idx = 0;
+    for (int b = D - 1; b >= 0; --b) idx = idx * (hi[b] - lo[b] + 1) + c[b];
+    return idx;
+  }
 };
 
 template <int D>
