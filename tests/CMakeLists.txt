@@ -104,3 +104,5 @@ set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOU
 ibdem_test(regression_gas_only SOURCES regression/gas_only.cpp TIMEOUT 900)
 add_dependencies(regression_gas_only ibdem)
 ibdem_test(verification_cylinder_solvers SOURCES verification/cylinder_solvers.cpp LIBS ibdem_geometry TIMEOUT 900)
+ibdem_test(verification_wall_faces SOURCES verification/wall_faces.cpp TIMEOUT 600)
+add_dependencies(verification_wall_faces ibdem)

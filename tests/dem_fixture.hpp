@@ -54,7 +54,7 @@ DemSolver<D> sphere_on_floor(double R, double g, double mu, double damping, doub
   box.upper = {1.0, 1.0, 1.0};
   box.lower = {-1.0, -1.0, 0.0};
   const DemRun run{0.1 * rayleigh_time_step(R, glass.density, glass.youngs_modulus, glass.poisson_ratio), 0.2 * R, 1};
-  return DemSolver<D>(std::move(p), two_materials(glass, steel, mu, damping, mu_r), box, {{D - 1, -1, 0.0}}, 1, grav,
+  return DemSolver<D>(std::move(p), two_materials(glass, steel, mu, damping, mu_r), box, {{D - 1, -1, 0.0, 1}}, grav,
                       dem_defaults(), run);
 }
 

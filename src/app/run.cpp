@@ -194,6 +194,21 @@ void check_dim(const Scene& s, std::ostream& out) {
     else
       out << "from " << sp.file << "\n";
   }
+  if (!s.species.empty())
+    for (int f = 0; f < 2 * D; ++f) {
+      const Scene::WallFace& w = s.walls[f];
+      if (w.material < 0) continue;
+      out << "wall       " << kFaceNames[f] << ": " << s.materials[w.material].name;
+      const double u = std::hypot(w.velocity[0], w.velocity[1], w.velocity[2]);
+      if (u > 0) {
+        out << ", moving at [";
+        for (int k = 0; k < D; ++k) out << (k ? ", " : "") << w.velocity[k];
+        out << "] m/s";
+      } else {
+        out << ", at rest";
+      }
+      out << "\n";
+    }
   if (s.gas) {
     const auto& gs = *s.gas;
     out << "gas        " << gs.cells[0];

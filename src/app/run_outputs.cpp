@@ -60,9 +60,19 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
 }
 
 template <int D>
+ProbeInput<D> RunOutputs<D>::probe_input() const {
+  ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  if (sim_.has_particles()) {
+    in.walls = &sim_.dem().walls();
+    in.wall_loads = &sim_.dem().wall_loads();
+  }
+  return in;
+}
+
+template <int D>
 void RunOutputs<D>::sample(double t, bool force) {
   const auto t0 = Clock::now();
-  const ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  const ProbeInput<D> in = probe_input();
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const double iv = probes_[k]->spec().interval;
     if (force || iv == 0 || t >= next_sample_[k] - half_step_) {
@@ -131,7 +141,7 @@ void RunOutputs<D>::checkpoint(double t) {
 
 template <int D>
 void RunOutputs<D>::finish(double t) {
-  const ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  const ProbeInput<D> in = probe_input();
   for (auto& p : probes_) {
     p->finish(t, in);
     p->flush();

@@ -15,8 +15,10 @@ std::vector<FlatWall> domain_walls(const Scene& s) {
   std::vector<FlatWall> w;
   for (int k = 0; k < s.dimensions; ++k)
     if (!s.periodic[k]) {
-      w.push_back({k, -1, s.lower[k]});
-      w.push_back({k, +1, s.upper[k]});
+      const auto& lo = s.walls[2 * k];
+      const auto& hi = s.walls[2 * k + 1];
+      w.push_back({k, -1, s.lower[k], lo.material, lo.velocity});
+      w.push_back({k, +1, s.upper[k], hi.material, hi.velocity});
     }
   return w;
 }
@@ -87,7 +89,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
   if (resume) depth_ = resume->scalar("run/slab_depth");  // as summed in the first run's particle order
   for (auto& b : bodies_) b.set_slab_depth(depth_);
-  dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), s.wall_material, g,
+  dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), g,
                                         s.dem, run);
   if (!bodies_.empty()) dem_->attach_bodies(&bodies_, frame_);
   if (resume) {

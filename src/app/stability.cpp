@@ -118,8 +118,20 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     for (std::size_t b = a; b < s.species.size(); ++b)
       pair_limit(a, s.species[b].material, rmin[b],
                  s.materials[s.species[a].material].name + "-" + s.materials[s.species[b].material].name);
-    if (s.wall_material >= 0)
-      pair_limit(a, s.wall_material, 0.0, s.materials[s.species[a].material].name + "-wall");
+    // Flat walls: one limit per material and wall speed, the impact speed plus the wall's.
+    std::vector<std::pair<int, double>> seen;
+    for (int f = 0; f < 2 * s.dimensions; ++f) {
+      const Scene::WallFace& w = s.walls[f];
+      if (w.material < 0) continue;
+      const double u = std::hypot(w.velocity[0], w.velocity[1], w.velocity[2]);
+      if (std::find(seen.begin(), seen.end(), std::make_pair(w.material, u)) != seen.end()) continue;
+      seen.emplace_back(w.material, u);
+      const std::string pa = s.materials[s.species[a].material].name;
+      if (w.material == s.wall_material && u == 0) pair_limit(a, w.material, 0.0, pa + "-wall");
+      else
+        pair_limit(a, w.material, 0.0, pa + "-wall " + kFaceNames[f] + " (" + s.materials[w.material].name + ")", u,
+                   std::string("_wall_") + kFaceNames[f]);
+    }
   }
   // Bodies: particle-body contacts at the impact speed plus the body's
   // fastest surface speed; with gas, the body's travel per gas step

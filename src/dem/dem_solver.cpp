@@ -27,16 +27,18 @@ double seconds_since(Clock::time_point t0) {
 
 template <int D>
 DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-                        int wall_material, Vec<D> gravity, const DemSettings& settings, DemRun run)
+                        Vec<D> gravity, const DemSettings& settings, DemRun run)
     : p_(std::move(particles)), mat_(std::move(materials)), box_(box), walls_(std::move(walls)),
-      wall_material_(wall_material), g_(gravity), s_(settings), run_(run), max_overlap_limit_(settings.max_overlap) {
+      g_(gravity), s_(settings), run_(run), max_overlap_limit_(settings.max_overlap) {
   rolling_ = mat_.any_rolling();
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
   nl_.configure(box_, rmax, run_.skin, p_.size());
   walls_c_.resize(walls_.size());
   for (auto& w : walls_c_) w.assign(p_.size(), rolling_);
+  wall_loads_.assign(walls_.size(), {});
   scratch_.resize(std::max(1, run_.threads));
+  for (auto& sc : scratch_) sc.wall_f.assign(walls_.size(), Vec<D>::zero());
   rebuild();
   compute_forces();
 }
@@ -236,8 +238,11 @@ void DemSolver<D>::wall_contacts(const Law& law, std::uint32_t lo, std::uint32_t
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const FlatWall& wall = walls_[w];
     auto& store = walls_c_[w];
-    Vec<D> nrm = Vec<D>::zero();
+    Vec<D> nrm = Vec<D>::zero(), uw;
     nrm[wall.axis] = wall.side < 0 ? -1.0 : 1.0;
+    for (int a = 0; a < D; ++a) uw[a] = wall.velocity[a];
+    const bool moving = dot(uw, uw) > 0;
+    Vec<D> fw = Vec<D>::zero();
     for (std::uint32_t i = lo; i < hi; ++i) {
       const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
       const double ri = p_.radius[i];
@@ -249,16 +254,19 @@ void DemSolver<D>::wall_contacts(const Law& law, std::uint32_t lo, std::uint32_t
       }
       const double li = ri - 0.5 * overlap;
       Touch<D> c{nrm, overlap, li, 0.0, p_.v[i] + spin_cross(p_.w[i], nrm * li), {ri, p_.mass[i]}};
+      if (moving) c.v_rel -= uw;  // the wall's in-plane motion
       if constexpr (Rolling) {
         c.w_rel = p_.w[i];
         c.i_eff = 1 / p_.inv_inertia[i] + p_.mass[i] * ri * ri;
       }
-      const Response<D> r = respond<Law, Rolling>(law, c, mat_(p_.material[i], wall_material_), h,
+      const Response<D> r = respond<Law, Rolling>(law, c, mat_(p_.material[i], wall.material), h,
                                                   Rolling ? &store.roll[i] : nullptr, run_.dt);
       p_.f[i] += r.force;
       p_.t[i] += r.torque_i;
+      fw -= r.force;
       sc.note(overlap / ri, i, {PartnerKind::Wall, static_cast<std::uint32_t>(w)});
     }
+    sc.wall_f[w] = fw;
   }
 }
 
@@ -377,6 +385,11 @@ void DemSolver<D>::finish_step(int nth) {
       worst_with_ = scratch_[t].worst_with;
     }
   sum_body_forces(nth);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Vec<D> f = Vec<D>::zero();
+    for (int t = 0; t < nth; ++t) f += scratch_[t].wall_f[w];
+    wall_loads_[w].force = f;
+  }
 }
 
 // One velocity-Verlet step: each thread owns a contiguous (cell-sorted)
@@ -459,7 +472,9 @@ void DemSolver<D>::step() {
     body(omp_get_thread_num(), omp_get_num_threads());
   }
   if (rebuilt) tm_.contacts -= t_rebuild;
+  for (auto& l : wall_loads_) l.impulse += l.force * h;  // velocity Verlet: h (F^n + F^n+1) per step
   finish_step(nth);
+  for (auto& l : wall_loads_) l.impulse += l.force * h;
   double check = 0;
   for (int t = 0; t < nth; ++t) check += scratch_[t].check;
   ++steps_;
@@ -513,7 +528,7 @@ void DemSolver<D>::for_each_contact(F&& f) const {
       const double gap = wall.side < 0 ? p_.x[i][wall.axis] - wall.coordinate : wall.coordinate - p_.x[i][wall.axis];
       if (ri - gap <= 0) continue;
       f(i, Partner{PartnerKind::Wall, static_cast<std::uint32_t>(w)}, ri - gap, contact::PairMass{ri, mi},
-        mat_(p_.material[i], wall_material_), walls_c_[w].hist[i], rolling_ ? &walls_c_[w].roll[i] : nullptr);
+        mat_(p_.material[i], wall.material), walls_c_[w].hist[i], rolling_ ? &walls_c_[w].roll[i] : nullptr);
     }
     for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b) {
       const RigidBody<D>& body = (*bodies_)[b];

@@ -57,6 +57,13 @@ void DemSolver<D>::save_state(StateWriter& w) const {
   w.array("dem/bodies/search_position", body_cand_pos_);
   w.array("dem/bodies/search_rotation", body_cand_angle_);
   w.array("dem/external_force", f_ext_);
+  std::vector<Vec<D>> wf, wi;
+  for (const auto& l : wall_loads_) {
+    wf.push_back(l.force);
+    wi.push_back(l.impulse);
+  }
+  w.array("dem/walls/force", wf);
+  w.array("dem/walls/impulse", wi);
 }
 
 template <int D>
@@ -90,6 +97,12 @@ void DemSolver<D>::load_state(const StateReader& r) {
   r.array("dem/bodies/search_rotation", body_cand_angle_, bodies_c_.size());
   r.array("dem/external_force", f_ext_);
   if (!f_ext_.empty() && f_ext_.size() != n) r.fail("dem/external_force does not match the particle count");
+  if (r.has("dem/walls/force")) {  // absent in checkpoints written before the wall loads
+    std::vector<Vec<D>> wf, wi;
+    r.array("dem/walls/force", wf, walls_.size());
+    r.array("dem/walls/impulse", wi, walls_.size());
+    for (std::size_t k = 0; k < walls_.size(); ++k) wall_loads_[k] = {wf[k], wi[k]};
+  }
   index_of_id_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
   split_work();

@@ -1,4 +1,4 @@
-// Probes that need no gas: trace, relative_height, velocity_histogram.
+// Probes that need no gas: trace, relative_height, velocity_histogram (and wall).
 #include <algorithm>
 #include <cmath>
 
@@ -197,6 +197,8 @@ std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std:
       out.push_back(std::make_unique<RelativeHeightProbe<D>>(ps, s.vertical_axis()));
     } else if (ps.kind == ProbeKind::VelocityHistogram) {
       out.push_back(std::make_unique<VelocityHistogramProbe<D>>(ps));
+    } else if (ps.kind == ProbeKind::Wall) {
+      out.push_back(make_wall_probe<D>(ps));
     }
   }
   return out;

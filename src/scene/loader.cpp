@@ -44,7 +44,7 @@ int Scene::vertical_axis() const {
 namespace {
 
 const char* kAxis[3] = {"x", "y", "z"};
-const char* kFaces[6] = {"x_lower", "x_upper", "y_lower", "y_upper", "z_lower", "z_upper"};
+const auto& kFaces = kFaceNames;
 
 int axis_index(const std::string& a) { return a == "x" ? 0 : a == "y" ? 1 : 2; }
 
@@ -146,11 +146,43 @@ class Loader {
     if (s.depth && s.dimensions == 3) r.fail("depth", "applies only to 2-D scenes; remove it");
     wall_material_ = r.string_opt("wall_material");
     wall_line_ = r.line("wall_material");
-    bool any_wall = false;
-    for (int k = 0; k < s.dimensions; ++k) any_wall |= !s.periodic[k];
-    if (any_wall && !wall_material_ && root.contains("particles"))
-      r.fail_table("the domain has walls (non-periodic faces) but no wall_material; add "
-                   "wall_material = \"<material>\"");
+    read_wall_faces(r, s);
+    if (root.contains("particles"))
+      for (int f = 0; f < 2 * s.dimensions; ++f)
+        if (!s.periodic[f / 2] && !wall_material_ && face_material_[f].empty())
+          r.fail_table(std::string("the domain has walls (non-periodic faces) but no material for ") + kFaces[f] +
+                       "; add wall_material = \"<material>\" (every face), or [domain.walls." + kFaces[f] +
+                       "] material = \"<material>\"");
+  }
+
+  // [domain.walls.<face>]: a material and an in-plane velocity per flat wall.
+  void read_wall_faces(TableReader& r, Scene& s) {
+    const toml::table* w = r.table("walls");
+    if (!w) return;
+    toml::table ow;
+    TableReader rw(*w, schema::table("domain.walls"), file_, "[domain.walls]", ow);
+    for (int f = 0; f < 6; ++f) {
+      const toml::table* face = rw.table(kFaces[f]);
+      if (!face) continue;
+      if (f / 2 >= s.dimensions) rw.fail(kFaces[f], "this face does not exist in a 2-D scene");
+      if (s.periodic[f / 2])
+        rw.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no walls");
+      toml::table of;
+      TableReader rf(*face, schema::table("domain.walls.*"), file_, std::string("[domain.walls.") + kFaces[f] + "]", of);
+      if (auto m = rf.string_opt("material")) {
+        face_material_[f] = *m;
+        face_line_[f] = rf.line("material");
+      }
+      if (auto v = rf.numbers_opt("velocity", s.dimensions)) {
+        s.walls[f].velocity = to3(*v);
+        face_velocity_given_[f] = true;
+        face_velocity_line_[f] = rf.line("velocity");
+        if (s.walls[f].velocity[f / 2] != 0)
+          rf.fail("velocity", std::string("must lie in the wall's plane: its ") + kAxis[f / 2] + " component must be 0");
+      }
+      ow.insert_or_assign(kFaces[f], std::move(of));
+    }
+    r.record("walls", std::move(ow));
   }
 
   void read_materials(const toml::table& root, Scene& s) {
@@ -178,6 +210,15 @@ class Loader {
       if (s.wall_material < 0)
         throw InputError(at(file_, wall_line_) + "[domain] wall_material = \"" + *wall_material_ +
                          "\": no such material; define [materials." + *wall_material_ + "]");
+    }
+    for (int f = 0; f < 2 * s.dimensions; ++f) {
+      if (s.periodic[f / 2]) continue;
+      s.walls[f].material = s.wall_material;
+      if (face_material_[f].empty()) continue;
+      s.walls[f].material = s.material_index(face_material_[f]);
+      if (s.walls[f].material < 0)
+        throw InputError(at(file_, face_line_[f]) + "[domain.walls." + kFaces[f] + "] material = \"" +
+                         face_material_[f] + "\": no such material; define [materials." + face_material_[f] + "]");
     }
   }
 
@@ -355,6 +396,7 @@ class Loader {
     if (gs.divergence_residual < gs.tolerance)
       r.fail("divergence_residual", "must not be below tolerance (" + std::to_string(gs.tolerance) + ")");
     toml::table& gout = *out_.get("gas")->as_table();
+    std::array<bool, 6> gas_velocity_given{};
     if (const toml::table* b = r.table("boundaries")) {
       toml::table ob;
       TableReader rb(*b, schema::table("gas.boundaries"), file_, "[gas.boundaries]", ob);
@@ -383,11 +425,23 @@ class Loader {
             if (bs.wall_velocity[f / 2] != 0)
               rf.fail("wall_velocity", std::string("must be tangential to the wall: its ") + kAxis[f / 2] +
                                            " component must be 0");
+            gas_velocity_given[f] = true;
+            if (face_velocity_given_[f] && bs.wall_velocity != s.walls[f].velocity)
+              rf.fail("wall_velocity", "differs from [domain.walls." + std::string(kFaces[f]) + "] velocity (line " +
+                                           std::to_string(face_velocity_line_[f]) +
+                                           "): one wall moves at one velocity; give it once, in [domain.walls." +
+                                           kFaces[f] + "], and both the particles and the gas use it");
           }
         g.boundaries[f] = bs;
         ob.insert_or_assign(kFaces[f], std::move(of));
       }
       gout.insert_or_assign("boundaries", std::move(ob));
+    }
+    // One velocity per wall, given in either place: the gas wall and the particle wall share it.
+    for (int f = 0; f < 2 * s.dimensions; ++f) {
+      if (s.periodic[f / 2] || g.boundaries[f].type != GasFace::Wall) continue;
+      if (face_velocity_given_[f]) g.boundaries[f].wall_velocity = s.walls[f].velocity;
+      else if (gas_velocity_given[f]) s.walls[f].velocity = g.boundaries[f].wall_velocity;
     }
     if (const toml::table* d = r.table("drive")) {
       toml::table od;
@@ -536,6 +590,13 @@ class Loader {
         p.to = r.number("to");
       } else if (p.kind == K::GasPoint) {
         p.point = to3(r.numbers("point", s.dimensions));
+      } else if (p.kind == K::Wall) {
+        const std::string f = r.string("face");  // the schema lists kFaceNames
+        for (int k = 0; k < 6; ++k)
+          if (f == kFaces[k]) p.face = k;
+        if (p.face / 2 >= s.dimensions) r.fail("face", "this face does not exist in a 2-D scene");
+        if (s.periodic[p.face / 2])
+          r.fail("face", std::string("axis ") + kAxis[p.face / 2] + " is periodic; it has no wall");
       } else if (p.kind == K::Body || p.kind == K::AnnulusVoidFraction || p.kind == K::ResidenceIndex) {
         p.body = r.string("body");
         bool known = false;
@@ -586,7 +647,8 @@ class Loader {
     std::set<int> used;
     for (const auto& p : s.species) used.insert(p.material);
     std::vector<int> others(used.begin(), used.end());
-    if (s.wall_material >= 0) others.push_back(s.wall_material);
+    for (const auto& w : s.walls)
+      if (w.material >= 0) others.push_back(w.material);
     for (const auto& b : s.bodies) others.push_back(b.material);
     for (int a : used)
       for (int b : others)
@@ -604,6 +666,9 @@ class Loader {
   toml::table out_;
   std::optional<std::string> wall_material_;
   int wall_line_ = 0;
+  std::array<std::string, 6> face_material_{};
+  std::array<int, 6> face_line_{}, face_velocity_line_{};
+  std::array<bool, 6> face_velocity_given_{};
   std::vector<int> contact_lines_;
   std::vector<bool> contact_stiffness_given_;
 };

@@ -105,7 +105,20 @@ std::vector<TableSpec> build() {
       {"periodic", T::StringArray, "-", "[]", any, {"x", "y", "z"}, "axes periodic for particles and gas"},
       {"gravity", T::NumberArray, "m/s^2", "", any, {}, "gravitational acceleration [gx, gy(, gz)]"},
       {"depth", T::Number, "m", "none", positive, {}, "2-D only: slab depth for volume fractions (default: mean particle diameter)"},
-      {"wall_material", T::String, "-", "none", any, {}, "material of the flat walls on non-periodic faces (required if there are any)"},
+      {"wall_material", T::String, "-", "none", any, {}, "material of the flat walls on non-periodic faces (required if there are any, unless every face names its own)"},
+      {"walls", T::Table, "-", "none", any, {}, "material and velocity of each flat wall", "domain.walls"},
+  }});
+  s.push_back({"domain.walls", "Each flat wall on a non-periodic face: x_lower ... z_upper; faces not given use [domain] wall_material, at rest.", {
+      {"x_lower", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+      {"x_upper", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+      {"y_lower", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+      {"y_upper", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+      {"z_lower", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+      {"z_upper", T::Table, "-", "none", any, {}, "", "domain.walls.*"},
+  }});
+  s.push_back({"domain.walls.*", "One flat wall of the domain.", {
+      {"material", T::String, "-", "none", any, {}, "material of this wall (default: [domain] wall_material); needs [[contacts]] with every particle material"},
+      {"velocity", T::NumberArray, "m/s", "none", any, {}, "in-plane velocity of this wall, seen by the particles and by a gas wall on this face (default: at rest; the gas's wall_velocity may give it instead, not both differently)"},
   }});
 
   s.push_back({"materials.*", "A material, named by its table: [materials.glass].", {
@@ -240,6 +253,8 @@ std::vector<TableSpec> build() {
       {"thickness", T::Number, "m", "", positive, {}, "annulus thickness", "", {"annulus_void_fraction", "residence_index"}},
       {"split", T::String, "-", "\"top_bottom\"", any, {"top_bottom", "left_right"}, "halves of the annulus", "", {"annulus_void_fraction"}},
       {"point", T::NumberArray, "m", "", any, {}, "sampling point", "", {"gas_point"}},
+      {"face", T::String, "-", "", any, {"x_lower", "x_upper", "y_lower", "y_upper", "z_lower", "z_upper"},
+       "the flat wall whose particle load is written (force and its time integral)", "", {"wall"}},
   }});
 
   s.push_back({"output", "What the run writes besides report.json and probes.", {

@@ -31,9 +31,9 @@ TEST_CASE("a fixed body's flat face acts exactly as a domain wall", "[ibm][dem]"
     ds_run.dt = steel_step(r);
     ds_run.skin = 0.3 * r;
     std::vector<FlatWall> walls;
-    if (!with_body) walls.push_back({1, -1, 0.0});
+    if (!with_body) walls.push_back({1, -1, 0.0, 1});
     Box box = test::box3(-0.02, 0.04);
-    auto dem = std::make_unique<DemSolver<3>>(std::move(p), test::two_materials(kSteel, kSteel, 0.3, 0.2), box, walls, 1,
+    auto dem = std::make_unique<DemSolver<3>>(std::move(p), test::two_materials(kSteel, kSteel, 0.3, 0.2), box, walls,
                                               Vec<3>{{0, -9.81, 0}}, ds, ds_run);
     if (with_body) {
       bodies.emplace_back("slab", std::shared_ptr<const SolidShape>(make_box({{0.02, 0.005, 0.02}})), BodyMotion{}, 1,
@@ -86,7 +86,7 @@ TEST_CASE("fast particles never enter a thin moving plate", "[ibm][dem]") {
   box.lower = {-0.01, -0.01, 0};
   box.upper = {0.01, 0.01, 0};
   DemSolver<2> dem(std::move(p), test::two_materials(kSteel, kSteel, 0.3, 0.1), box,
-                   {{0, -1, -0.01}, {0, 1, 0.01}, {1, -1, -0.01}, {1, 1, 0.01}}, 1, Vec<2>::zero(), ds, ds_run);
+                   {{0, -1, -0.01, 1}, {0, 1, 0.01, 1}, {1, -1, -0.01, 1}, {1, 1, 0.01, 1}}, Vec<2>::zero(), ds, ds_run);
   BodyMotion m;
   m.kind = BodyMotion::Kind::Sinusoidal;
   m.direction = {{1, 0, 0}};

@@ -25,7 +25,7 @@ TEST_CASE("contact force sums balance the weight of a column at rest; coordinati
   ds_run.dt = 2e-8;
   ds_run.skin = 0.3 * r;
   auto dem = std::make_unique<DemSolver<3>>(std::move(p), test::two_materials(glass, glass, 0.3, 0.5), test::box3(0, 2e-3),
-                                            std::vector<FlatWall>{{2, -1, 0.0}}, 1, Vec<3>{{0, 0, -g}}, ds, ds_run);
+                                            std::vector<FlatWall>{{2, -1, 0.0, 1}}, Vec<3>{{0, 0, -g}}, ds, ds_run);
   for (int k = 0; k < 500000; ++k) dem->step();  // 10 ms: the free sphere falls 0.5 mm
   const auto& q = dem->particles();
   const auto fc = dem->contact_force_sum();

@@ -29,7 +29,7 @@ Impact run_impact(bool on_wall, double R, double v, const MaterialSpec& m, doubl
   const Box box = test::box3(-10 * R, 10 * R);
   std::vector<FlatWall> walls;
   if (on_wall) {
-    walls.push_back({2, -1, 0.0});
+    walls.push_back({2, -1, 0.0, 1});
     p.add({{0, 0, R + gap}}, {{0, 0, -v}}, Vec<3>::zero(), R, m.density, 0, 0);
   } else {
     p.add({{0, 0, -R - gap / 2}}, {{0, 0, v}}, Vec<3>::zero(), R, m.density, 0, 0);
@@ -40,7 +40,7 @@ Impact run_impact(bool on_wall, double R, double v, const MaterialSpec& m, doubl
   s_run.dt = dt;
   s_run.skin = 0.2 * R;
   s.max_overlap = 0.5;
-  DemSolver<3> dem(std::move(p), test::two_materials(m, rigid, 0.0, damping), box, walls, 1, Vec<3>::zero(), s, s_run);
+  DemSolver<3> dem(std::move(p), test::two_materials(m, rigid, 0.0, damping), box, walls, Vec<3>::zero(), s, s_run);
   Impact out;
   auto overlap = [&]() {
     const auto& q = dem.particles();

@@ -20,7 +20,7 @@ TEST_CASE("elastic bed of 1000 particles: no secular energy drift", "[verificati
   s_run.dt = 0.2 * rayleigh_time_step(45e-6, glass.density, glass.youngs_modulus, glass.poisson_ratio);
   s_run.skin = 0.3 * 45e-6;
   s.max_overlap = 0.5;
-  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.0, 0.0), box, {}, 1, Vec<3>::zero(), s, s_run);
+  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.0, 0.0), box, {}, Vec<3>::zero(), s, s_run);
   const double ke0 = dem.kinetic_energy();
   const long steps = 100000, window = 2000;
   double e_start = 0, e_end = 0;

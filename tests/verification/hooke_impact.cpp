@@ -38,7 +38,7 @@ Bounce drop(double k, double beta, double v0) {
   s.contact_model = contact::Hooke{};
   s.max_overlap = 0.9;
   const double dt = M_PI * std::sqrt(m / k) / 2000;
-  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.3, beta, 0, k), box, {{2, -1, 0.0}}, 1,
+  DemSolver<3> dem(std::move(p), test::two_materials(glass, glass, 0.3, beta, 0, k), box, {{2, -1, 0.0, 1}},
                    Vec<3>::zero(), s, DemRun{dt, 0.1 * R, 1});
   Bounce b{0, 0, 0};
   bool touched = false;

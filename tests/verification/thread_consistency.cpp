@@ -24,10 +24,10 @@ Particles<D> run(int threads, long steps, Box box, Vec<D> g) {
   std::vector<FlatWall> walls;
   for (int k = 0; k < D; ++k)
     if (!box.periodic[k]) {
-      walls.push_back({k, -1, box.lower[k]});
-      walls.push_back({k, +1, box.upper[k]});
+      walls.push_back({k, -1, box.lower[k], 1});
+      walls.push_back({k, +1, box.upper[k], 1});
     }
-  DemSolver<D> dem(std::move(p), test::two_materials(glass, glass, 0.3, 0.05), box, walls, 1, g, s, s_run);
+  DemSolver<D> dem(std::move(p), test::two_materials(glass, glass, 0.3, 0.05), box, walls, g, s, s_run);
   for (long k = 0; k < steps; ++k) dem.step();
   // Back in id order for comparison.
   Particles<D> out = dem.particles();

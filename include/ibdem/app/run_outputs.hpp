@@ -49,6 +49,7 @@ class RunOutputs {
 
  private:
   void sample(double t, bool force);
+  ProbeInput<D> probe_input() const;
   void write_frame(double t);
   void save_state(StateWriter& w) const;
   void load_state(const StateReader& r);

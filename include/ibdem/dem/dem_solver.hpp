@@ -51,7 +51,7 @@ template <int D>
 class DemSolver {
  public:
   DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-            int wall_material, Vec<D> gravity, const DemSettings& settings, DemRun run);
+            Vec<D> gravity, const DemSettings& settings, DemRun run);
 
   // One velocity-Verlet step of dt.
   void step();
@@ -88,6 +88,9 @@ class DemSolver {
   // Per particle, from the last force evaluation: the sum of its contact
   // forces (particles, walls, bodies; N) and its number of contacts.
   std::vector<Vec<D>> contact_force_sum() const;
+  // The flat walls and, per wall, the force the particles exert on it.
+  const std::vector<FlatWall>& walls() const { return walls_; }
+  const std::vector<WallLoad<Vec<D>>>& wall_loads() const { return wall_loads_; }
   std::vector<int> coordination_numbers() const;
 
   // The whole state a restart needs to continue bit for bit: particles in
@@ -132,7 +135,6 @@ class DemSolver {
   MaterialTable mat_;
   Box box_;
   std::vector<FlatWall> walls_;
-  int wall_material_;
   Vec<D> g_;
   DemSettings s_;
   DemRun run_;
@@ -141,6 +143,7 @@ class DemSolver {
   NeighborList<D> nl_;
   ContactStore<D> pairs_;               // per listed pair
   std::vector<ContactStore<D>> walls_c_;   // per wall, per particle
+  std::vector<WallLoad<Vec<D>>> wall_loads_;
   std::vector<ContactStore<D>> bodies_c_;  // per body, per particle
   std::vector<Vec<D>> f_ext_;
   std::vector<RigidBody<D>>* bodies_ = nullptr;
@@ -162,6 +165,7 @@ class DemSolver {
     Partner worst_with;
     std::vector<Vec<D>> body_f;
     std::vector<Spin<D>> body_t;
+    std::vector<Vec<D>> wall_f;
     void note(double ratio, std::uint32_t i, Partner with) {
       if (ratio > worst) {
         worst = ratio;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ibdem/dem/particles.hpp"
+#include "ibdem/dem/walls.hpp"
 #include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/ibm/periodic_images.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
@@ -52,6 +53,8 @@ struct ProbeInput {
   const std::vector<RigidBody<D>>* bodies = nullptr;  // null without bodies
   const PeriodicFrame<D>* frame = nullptr;
   double time_tolerance = 0;  // s: samples fall on the step nearest their time, within this
+  const std::vector<FlatWall>* walls = nullptr;              // null without particles
+  const std::vector<WallLoad<Vec<D>>>* wall_loads = nullptr;  // per wall, as walls
 };
 
 template <int D>
@@ -79,6 +82,10 @@ class Probe {
 // probe whose inputs do not exist (an unknown particle id, say).
 template <int D>
 std::vector<std::unique_ptr<Probe<D>>> make_particle_probes(const Scene& s, std::size_t n_particles);
+
+// wall: the particles' load on one flat wall (wall_probe.cpp).
+template <int D>
+std::unique_ptr<Probe<D>> make_wall_probe(const ProbeSpec& spec);
 
 // The probes that measure the gas (gas_point, pressure_drop, gas_mass).
 template <int D>

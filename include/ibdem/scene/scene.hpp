@@ -18,6 +18,9 @@ namespace ibdem {
 
 using Vec3d = std::array<double, 3>;
 
+// The faces of the domain box, in the order of Scene::walls and GasSpec::boundaries.
+inline constexpr const char* kFaceNames[6] = {"x_lower", "x_upper", "y_lower", "y_upper", "z_lower", "z_upper"};
+
 struct ContactSpec {
   int a = 0, b = 0;         // material indices
   ContactParams params;
@@ -59,7 +62,8 @@ struct BodySpec {
 };
 
 enum class ProbeKind {
-  Trace, RelativeHeight, VelocityHistogram, Body, GasPoint, PressureDrop, GasMass, AnnulusVoidFraction, ResidenceIndex
+  Trace, RelativeHeight, VelocityHistogram, Body, GasPoint, PressureDrop, GasMass, AnnulusVoidFraction, ResidenceIndex,
+  Wall
 };
 // The scene's name of each probe type, in the order the schema lists them;
 // what it measures: the gas (a scene without [gas] cannot have it), the
@@ -79,6 +83,7 @@ inline constexpr ProbeKindName kProbeKinds[] = {
     {"gas_mass", ProbeKind::GasMass, true, false},
     {"annulus_void_fraction", ProbeKind::AnnulusVoidFraction, false, true},
     {"residence_index", ProbeKind::ResidenceIndex, false, true},
+    {"wall", ProbeKind::Wall, false, true},
 };
 const ProbeKindName& probe_kind(ProbeKind k);
 
@@ -91,6 +96,7 @@ struct ProbeSpec {
   int component = -1;          // velocity_histogram: the axis, or -1 for the speed |v|
   double bin_width = 0, from = 0, to = 0;
   int axis = 0;
+  int face = 0;                // wall: index into kFaceNames
   std::string body;
   bool split_left_right = false;  // annulus_void_fraction: halves left/right instead of top/bottom
   double thickness = 0;
@@ -120,7 +126,15 @@ struct Scene {
   std::array<bool, 3> periodic{};
   Vec3d gravity{};
   std::optional<double> depth;
-  int wall_material = -1;    // -1: no walls (all axes periodic)
+  int wall_material = -1;    // [domain] wall_material: the default of every face; -1 if not given
+  // [domain.walls.<face>], by face (x_lower, x_upper, y_lower, ...): the
+  // material (-1: none, the face is periodic or the scene has no particles)
+  // and the in-plane velocity the particles (and a gas wall there) see.
+  struct WallFace {
+    int material = -1;
+    Vec3d velocity{};
+  };
+  std::array<WallFace, 6> walls{};
 
   std::vector<MaterialSpec> materials;
   std::vector<ContactSpec> contacts;
