@@ -69,11 +69,16 @@ class PressureDropProbe final : public SeriesProbe<D> {
   }
 
  private:
+  // The layer mean of p at x along the axis: linear between the two
+  // nearest cell-centre layers; between the outer centres and the faces,
+  // extrapolated from the two outer layers (a plane at the distributor sees
+  // the pressure there, not half a cell above it, where part of the bed's
+  // weight would be missed).
   double plane_mean(const std::vector<double>& p, double x) const {
-    const int a = this->spec_.axis;
-    const double s = std::clamp((x - g_.lower[a]) / g_.h[a] - 0.5, 0.0, g_.n[a] - 1.0);
-    const int j0 = std::min(static_cast<int>(s), g_.n[a] - 1), j1 = std::min(j0 + 1, g_.n[a] - 1);
-    const double t = s - j0;
+    const int a = this->spec_.axis, n = g_.n[a];
+    const double s = std::clamp((x - g_.lower[a]) / g_.h[a] - 0.5, -0.5, n - 0.5);
+    const int j0 = std::clamp(static_cast<int>(std::floor(s)), 0, n - 2), j1 = j0 + 1;
+    const double t = s - j0;  // outside [0, 1] only beyond the outer centres
     double sum = 0;
     std::size_t count = 0;
     for (const auto& [c, j] : cells_) {

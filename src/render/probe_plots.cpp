@@ -85,6 +85,9 @@ ColumnInfo column_info(const std::string& type, const std::string& c) {
   } else if (type == "residence_index") {
     if (c == "I") return {"residence index", "-"};
     if (c == "t_mean") return {"mean residence time", "s"};
+  } else if (type == "wall") {
+    if (is_axis_name(c, "force_")) return {"force on the wall", "N"};
+    if (is_axis_name(c, "impulse_")) return {"impulse on the wall", "N s"};
   }
   if (c == "t") return {"time", "s"};
   return {};

@@ -257,3 +257,45 @@ TEST_CASE("a body entirely outside the domain is warned about", "[unit][scene]")
   CHECK(swing.code == 0);
   CHECK(swing.out.find("outside the domain") == std::string::npos);
 }
+
+TEST_CASE("wall faces that cannot run are refused", "[unit][scene][walls]") {
+  const std::string steel = "\n[materials.steel]\ndensity = 7900.0\nyoungs_modulus = 210e9\npoisson_ratio = 0.29\n";
+  expect_error("walls_unknown_face", kBase + "\n[domain.walls.w_lower]\nmaterial = \"glass\"\n", {"w_lower", "x_lower"});
+  expect_error("walls_2d_face", kBase + "\n[domain.walls.z_lower]\nmaterial = \"glass\"\n", {"z_lower", "2-D"});
+  expect_error("walls_periodic_face",
+               replace(kBase, "wall_material", "periodic = [\"x\"]\nwall_material") +
+                   "\n[domain.walls.x_upper]\nmaterial = \"glass\"\n",
+               {"x_upper", "periodic"});
+  expect_error("walls_unknown_material", kBase + "\n[domain.walls.y_lower]\nmaterial = \"brass\"\n",
+               {"[domain.walls.y_lower]", "brass", "no such material"});
+  expect_error("walls_missing_pair", kBase + steel + "\n[domain.walls.y_lower]\nmaterial = \"steel\"\n",
+               {"no [[contacts]] entry", "\"glass\", \"steel\""});
+  expect_error("walls_normal_velocity", kBase + "\n[domain.walls.y_lower]\nvelocity = [0.1, 0.2]\n",
+               {"velocity", "plane", "y component"});
+  expect_error("walls_velocity_length", kBase + "\n[domain.walls.y_lower]\nvelocity = [0.1, 0.0, 0.0]\n", {"velocity"});
+  expect_error("walls_no_material", replace(kBase, "wall_material = \"glass\"", "") +
+                                        "\n[domain.walls.x_lower]\nmaterial = \"glass\"\n",
+               {"no material for x_upper", "wall_material", "[domain.walls.x_upper]"});
+  expect_error("walls_gas_mismatch",
+               kBase + "\n[domain.walls.y_upper]\nvelocity = [0.1, 0.0]\n[gas]\ncells = [4, 4]\n"
+                       "[gas.boundaries]\ny_upper = { type = \"wall\", wall_velocity = [0.2, 0.0] }\n",
+               {"wall_velocity", "differs from [domain.walls.y_upper] velocity", "give it once"});
+  expect_error("walls_probe_periodic",
+               replace(kBase, "wall_material", "periodic = [\"x\"]\nwall_material") +
+                   "\n[[probes]]\nname = \"w\"\ntype = \"wall\"\nface = \"x_lower\"\n",
+               {"face", "periodic"});
+
+  // Every face with its own material needs no wall_material; check lists them.
+  std::string own = replace(kBase, "wall_material = \"glass\"", "") + steel +
+                    "\n[[contacts]]\npair = [\"glass\", \"steel\"]\nfriction = 0.0\n";
+  for (const char* f : {"x_lower", "x_upper", "y_lower"})
+    own += std::string("\n[domain.walls.") + f + "]\nmaterial = \"glass\"\n";
+  own += "\n[domain.walls.y_upper]\nmaterial = \"steel\"\nvelocity = [0.25, 0.0]\n";
+  const CommandResult r = run_ibdem("check " + write_scene("walls_own", own));
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(r.out.find("wall       y_upper: steel, moving at [0.25, 0] m/s") != std::string::npos);
+  CHECK(r.out.find("wall       x_lower: glass, at rest") != std::string::npos);
+  // The stability report takes the wall's speed on top of the impact speed.
+  CHECK(r.out.find("glass-wall y_upper (steel) at") != std::string::npos);
+}
