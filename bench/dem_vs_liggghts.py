@@ -40,7 +40,7 @@ def run_liggghts(workdir, infile, particles, steps, ranks):
 
 
 def run_ibdem(binary, scene, threads, outdir):
-    subprocess.run([binary, "run", scene, "--threads", str(threads), "--quiet", "--out", outdir],
+    subprocess.run([binary, "run", scene, "--threads", str(threads), "--quiet", "--overwrite", "--out", outdir],
                    capture_output=True, text=True, check=True)
     with open(os.path.join(outdir, "report.json")) as f:
         return json.load(f)["particle_steps_per_second"]

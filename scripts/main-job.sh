@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 ./scripts/build.sh
-./build/ibdem run scenes/default.toml --out runs/default
+./build/ibdem run scenes/default.toml --out runs/default --overwrite   # the main job replaces its last run
 ./build/ibdem render runs/default --width 1280 --height 720
 echo "--- runs/default/report.json"
 cat runs/default/report.json

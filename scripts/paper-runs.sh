@@ -36,6 +36,8 @@ for name in "${scenes[@]}"; do
     IBDEM_RUNS=$OUT bash scripts/run-state.sh restore "$name" || exit 2
   fi
   [ -f "$dir/checkpoint.h5" ] && resume=(--resume)
+  # A run that failed before its first checkpoint starts again from scratch.
+  [ ${#resume[@]} -eq 0 ] && [ -d "$dir" ] && resume=(--overwrite)
   echo "paper-runs: $name -> $dir ${resume[*]}"
   "$IBDEM" run "$scene" --out "$dir" --threads "$THREADS" --quiet "${resume[@]}"
   rc=$?

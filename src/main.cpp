@@ -29,23 +29,43 @@ std::string library_versions();
 
 namespace {
 
-const char* kUsage = R"(ibdem: DEM-CFD with an immersed boundary method for gas-particle flows
+// Help: one entry per command (`ibdem COMMAND --help`); `ibdem --help`
+// prints them all.
+struct CommandHelp {
+  const char* name;
+  const char* usage;    // the command line
+  const char* options;  // its options, or "" (render: kRenderHelp)
+};
 
-usage:
-  ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume] [--set KEY=VALUE ...]
-  ibdem check SCENE.toml [--set KEY=VALUE ...]   validate, print the set-up and the stability report, run nothing
-  ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]
-  ibdem plot DIR [DIR2 ...] [--probe NAME] [--columns a,b] [--out FILE.png] [--width W --height H]
-             [--labels L1,L2] [--title T]
-  ibdem geometry FILE.stl [--units mm]
-  ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]
-             [--finest first|last] [--end-time T] [--threads N] [--set KEY=VALUE ...]
-  ibdem --version | --help | --help-scene
-
-render options: see docs/rendering.md (--frame, --all, --movie, --fps, --color-by,
-  --field, --arrows, --view, --section, --particles, --width, --height, --backend)
-
-plot options (probe CSVs as charts, docs/plots.md):
+const CommandHelp kCommands[] = {
+    {"run", "ibdem run SCENE.toml [--out DIR] [--end-time T] [--threads N] [--quiet] [--resume | --overwrite]\n"
+            "          [--set KEY=VALUE ...]",
+     R"(run options:
+  --out DIR       output folder (default: runs/<scene name>); a folder that holds an
+                  earlier run is refused unless --resume or --overwrite
+  --end-time T    simulated time in s (default: [scene] end_time)
+  --threads N     worker threads (default: all cores)
+  --quiet         a progress line every few seconds instead of a bar
+  --resume        continue from DIR/checkpoint.h5 (DIR: --out or runs/<scene name>);
+                  `ibdem run --resume DIR` finds the scene from the checkpoint
+                  (give the run's --set options again)
+  --overwrite     remove the earlier run's outputs in DIR first (report.json,
+                  checkpoint.h5, series.pvd, scene.resolved.toml, gas_steps.csv,
+                  probes/, frames/, renders/); other files stay
+  --set KEY=VALUE change one scene key for this run (also for check, study; repeatable):
+                  a dotted KEY and a TOML VALUE, checked like the file's keys, e.g.
+                  --set dem.rayleigh_fraction=0.1 --set gas.cells=[40,60]
+                  --set bodies.0.shape.radius=1e-3 (numbers index [[...]] arrays from 0)
+)"},
+    {"check", "ibdem check SCENE.toml [--set KEY=VALUE ...]",
+     R"(check: validate the scene, print the set-up (species, walls by face, gas, bodies) and
+  the stability report (every time-step limit, used against allowed); runs nothing.
+  Refuses (exit 2) what `run` would refuse for static reasons.
+)"},
+    {"render", "ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]", ""},
+    {"plot", "ibdem plot DIR [DIR2 ...] [--probe NAME] [--columns a,b] [--out FILE.png] [--width W --height H]\n"
+             "           [--labels L1,L2] [--title T]",
+     R"(plot options (probe CSVs as charts, docs/plots.md):
   --probe NAME    plot only this probe (default: every probe of the first DIR)
   --columns a,b   the columns to draw against t (default: chosen per probe type)
   --out FILE.png  the image (with --probe; default: DIR/renders/plot_<probe>.png)
@@ -54,21 +74,15 @@ plot options (probe CSVs as charts, docs/plots.md):
   --title T       the chart title (default: probe name and type)
   several DIRs: the same probe of each run on one plot, one line per run,
   into the first DIR as renders/plot_<probe>_overlay.png
-
-run options:
-  --out DIR       output folder (default: runs/<scene name>)
-  --end-time T    simulated time in s (default: [scene] end_time)
-  --threads N     worker threads (default: all cores)
-  --quiet         a progress line every few seconds instead of a bar
-  --resume        continue from DIR/checkpoint.h5 (DIR: --out or runs/<scene name>);
-                  `ibdem run --resume DIR` finds the scene from the checkpoint
-                  (give the run's --set options again)
-  --set KEY=VALUE change one scene key for this run (also for check, study; repeatable):
-                  a dotted KEY and a TOML VALUE, checked like the file's keys, e.g.
-                  --set dem.rayleigh_fraction=0.1 --set gas.cells=[40,60]
-                  --set bodies.0.shape.radius=1e-3 (numbers index [[...]] arrays from 0)
-
-study options (error against run time, docs/accuracy.md):
+)"},
+    {"geometry", "ibdem geometry FILE.stl [--units mm]",
+     R"(geometry: read an STL surface as a body would, report its size, triangles, whether
+  it is closed and consistently oriented, and the problems found (exit 2 if it is
+  not usable as an immersed body). --units mm: the file is in millimetres.
+)"},
+    {"study", "ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]\n"
+              "            [--finest first|last] [--end-time T] [--threads N] [--set KEY=VALUE ...]",
+     R"(study options (error against run time, docs/accuracy.md):
   --vary KEY=V1,V2,...   the key and its values, one run each (arrays: gas.cells=[20,30],[40,60])
   --metric PROBE.VALUE   a key of that probe's summary in report.json, e.g. bounce.vy_final
   --reference X          the exact value of the metric (default: the most refined run:
@@ -76,14 +90,45 @@ study options (error against run time, docs/accuracy.md):
                          tolerance, skin smaller; other keys need --reference or --finest)
   --finest first|last    which value is the most refined, for other keys
   --out DIR              default runs/<scene name>_study_<KEY>; runs go to DIR/<n>_<value>
+                         (their earlier outputs are replaced)
   --end-time T, --threads N   passed to every run
   writes DIR/study.csv, DIR/study.json and DIR/study.png (error against wall time, log-log),
   and prints the observed order: slope of log(error) against log(h), h = 1/cells (mean
   over the axes that change) for counts, the value itself otherwise
+)"},
+};
 
-exit codes: 0 done, 1 the run failed, 2 bad input, 130 interrupted
---help-scene prints every scene key with its type, unit, default and range.
+const char* kUsageTail = R"(exit codes: 0 done, 1 the run failed, 2 bad input, 130 interrupted
+--help-scene [TABLE] prints every scene key (or those of one table, e.g. gas, domain.walls)
+with its type, unit, default and range. `ibdem COMMAND --help`: one command.
 )";
+
+std::string command_help(const CommandHelp& c) {
+  std::string o = std::string("usage:\n  ") + c.usage + "\n\n";
+  o += *c.options ? c.options : ibdem::render::kRenderHelp;
+  return o;
+}
+
+std::string full_help() {
+  std::string o = "ibdem: DEM-CFD with an immersed boundary method for gas-particle flows\n\nusage:\n";
+  for (const auto& c : kCommands) o += std::string("  ") + c.usage + "\n";
+  o += "  ibdem --version | --help | --help-scene [TABLE]\n\n";
+  for (const auto& c : kCommands)
+    if (*c.options) o += std::string(c.options) + "\n";
+  o += kUsageTail;
+  o += "\n";
+  o += ibdem::render::kRenderHelp;
+  return o;
+}
+
+// `ibdem COMMAND --help` or `-h` anywhere among the command's arguments.
+const CommandHelp* asks_help(const std::string& cmd, const std::vector<std::string>& rest) {
+  for (const auto& a : rest)
+    if (a == "--help" || a == "-h")
+      for (const auto& c : kCommands)
+        if (cmd == c.name) return &c;
+  return nullptr;
+}
 
 void on_signal(int) { ibdem::g_interrupted.store(true); }
 
@@ -113,17 +158,21 @@ int cmd_run(const std::vector<std::string>& a) {
       if (i + 1 >= a.size()) bad_option(a[i] + " needs a value");
       return a[++i];
     };
-    if (a[i] == "--out") o.out_dir = value();
-    else if (a[i] == "--end-time") { const std::string v = value(); o.end_time = parse_number("--end-time", v); }
+    if (a[i] == "--out") {
+      o.out_dir = value();
+      if (o.out_dir.empty()) bad_option("run: --out needs a folder name, not an empty one");
+    } else if (a[i] == "--end-time") { const std::string v = value(); o.end_time = parse_number("--end-time", v); }
     else if (a[i] == "--threads") o.threads = parse_threads(value());
     else if (a[i] == "--quiet") o.quiet = true;
     else if (a[i] == "--resume") o.resume = true;
+    else if (a[i] == "--overwrite") o.overwrite = true;
     else if (a[i] == "--set") overrides.push_back(value());
     else if (!a[i].empty() && a[i][0] == '-') bad_option("run: unknown option " + a[i]);
     else if (scene.empty()) scene = a[i];
     else bad_option("run: more than one scene file given (" + scene + ", " + a[i] + ")");
   }
   if (scene.empty()) bad_option("run: no scene file given");
+  if (o.resume && o.overwrite) bad_option("run: --resume continues the run in the folder, --overwrite replaces it; give one");
   // `ibdem run --resume DIR`: the scene that wrote DIR/checkpoint.h5.
   if (std::filesystem::is_directory(scene)) {
     if (!o.resume) bad_option("run: " + scene + " is a folder; give a scene file, or --resume to continue that run");
@@ -306,8 +355,11 @@ int cmd_geometry(const std::vector<std::string>& a) {
     << "  vertices             " << r.vertices << " (" << r.duplicate_vertices_merged << " duplicates merged)\n"
     << "  triangles kept       " << r.triangles << " (" << r.degenerate_faces_dropped << " degenerate, "
     << r.duplicate_faces_dropped << " duplicate dropped; " << r.faces_reoriented << " reoriented)\n"
-    << "  bounding box         " << point(r.lower) << " .. " << point(r.upper) << " m\n"
-    << "  area                 " << r.area << " m^2\n"
+    << "  bounding box         " << point(r.lower) << " .. " << point(r.upper) << " m\n";
+  if (units != "m")
+    o << "                       " << point(r.lower * (1 / r.scale)) << " .. " << point(r.upper * (1 / r.scale)) << " "
+      << units << " (the file's units)\n";
+  o << "  area                 " << r.area << " m^2\n"
     << "  enclosed volume      " << r.mass.volume << " m^3\n"
     << "  centroid             " << point(r.mass.centroid) << " m\n"
     << "  inertia about the centroid at unit density (kg m^2 per kg/m^3):\n";
@@ -321,6 +373,13 @@ int cmd_geometry(const std::vector<std::string>& a) {
     << "  non-manifold         " << r.non_manifold_edges << " edges, " << r.non_manifold_vertices << " vertices\n"
     << "  self-intersections   " << r.self_intersections << " pairs of triangles\n";
   for (const auto& n : r.notes) o << "  note: " << n << "\n";
+  // CAD exports are mostly in millimetres: a part read in metres that spans
+  // 5 m or more is likely one of them.
+  double span = 0;
+  for (int k = 0; k < 3; ++k) span = std::max(span, r.upper[k] - r.lower[k]);
+  if (units == "m" && span >= 5)
+    o << "  warning: read in metres the part spans " << span << " m; if the file is in millimetres (most CAD "
+      << "exports are), give --units mm here and units = \"mm\" in [[bodies]]\n";
   for (const auto& p : r.problems) o << "  problem: " << p << "\n";
   if (!r.usable()) throw ibdem::InputError(ibdem::problems_message(r));
   o << "ibdem: " << file << " is a closed surface; usable as an immersed body\n";
@@ -331,9 +390,12 @@ int cmd_geometry(const std::vector<std::string>& a) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the
+  // writers report, instead of the signal ending the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-      std::cout << kUsage << "\n" << ibdem::render::kRenderHelp;
+      std::cout << full_help();
       return args.empty() ? ibdem::kExitBadInput : ibdem::kExitDone;
     }
     if (args[0] == "--version") {
@@ -341,11 +403,16 @@ int main(int argc, char** argv) {
       return ibdem::kExitDone;
     }
     if (args[0] == "--help-scene") {
-      std::cout << ibdem::schema::describe();
+      if (args.size() > 2) bad_option("--help-scene takes at most one table name");
+      std::cout << (args.size() == 2 ? ibdem::schema::describe(args[1]) : ibdem::schema::describe());
       return ibdem::kExitDone;
     }
     const std::string cmd = args[0];
     const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (const CommandHelp* h = asks_help(cmd, rest)) {
+      std::cout << command_help(*h);
+      return ibdem::kExitDone;
+    }
     if (cmd == "run") return cmd_run(rest);
     if (cmd == "check") return cmd_check(rest);
     if (cmd == "geometry") return cmd_geometry(rest);
@@ -359,6 +426,9 @@ int main(int argc, char** argv) {
   } catch (const ibdem::RunError& e) {
     std::cerr << "ibdem: run failed: " << e.what() << "\n";
     return ibdem::kExitRunFailed;
+  } catch (const ibdem::Interrupted& e) {
+    std::cerr << "ibdem: " << e.what() << "\n";
+    return ibdem::kExitInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "ibdem: run failed: " << e.what() << "\n";
     return ibdem::kExitRunFailed;

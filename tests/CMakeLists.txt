@@ -108,3 +108,6 @@ ibdem_test(verification_wall_faces SOURCES verification/wall_faces.cpp TIMEOUT 6
 add_dependencies(verification_wall_faces ibdem)
 ibdem_test(validation_plates_bed SOURCES validation/plates_bed.cpp LABEL validation TIMEOUT 1800)
 add_dependencies(validation_plates_bed ibdem)
+ibdem_test(regression_run_safety SOURCES regression/run_safety.cpp TIMEOUT 600)
+add_dependencies(regression_run_safety ibdem)
+ibdem_test(unit_placed_shape SOURCES unit/placed_shape.cpp LIBS ibdem_geometry)

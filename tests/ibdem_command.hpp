@@ -20,3 +20,15 @@ inline CommandResult run_ibdem(const std::string& args) {
   const int st = pclose(f);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+
+// A shell command line (bash -c), e.g. with a ulimit before the binary.
+inline CommandResult run_ibdem_shell(const std::string& line) {
+  std::string quoted;
+  for (char c : line) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  FILE* f = popen(("bash -c '" + quoted + "' 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) out.append(buf, n);
+  const int st = pclose(f);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}

@@ -12,12 +12,14 @@ namespace ibdem {
 std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec& b, double spacing) {
   std::unique_ptr<SolidShape> shape;
   const Vec<3> axis{{b.axis[0], b.axis[1], b.axis[2]}};
+  const Vec<3> turn{{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}};
   if (b.shape == ShapeKind::Sphere)
-    shape = make_sphere(b.radius);
+    shape = make_placed(make_sphere(b.radius), b.scale, turn, b.rotation_angle);
   else if (b.shape == ShapeKind::Cylinder)
-    shape = make_cylinder(b.radius, axis, b.length);
+    shape = make_placed(make_cylinder(b.radius, axis, b.length), b.scale, turn, b.rotation_angle);
   else if (b.shape == ShapeKind::Box)
-    shape = make_box({{b.half_extents[0], b.half_extents[1], b.half_extents[2]}});
+    shape = make_placed(make_box({{b.half_extents[0], b.half_extents[1], b.half_extents[2]}}), b.scale, turn,
+                        b.rotation_angle);
   else {
     // The CGAL pipeline (checks, repair, AABB tree), then a narrow-band
     // distance cache for the per-step particle queries (the exact shape
@@ -29,7 +31,7 @@ std::shared_ptr<const SolidShape> make_body_shape(const Scene& s, const BodySpec
     // pipe) and 6 nodes either side (3 r: the contact band is r + skin =
     // 1.3 r).
     const double scale = stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units");
-    std::shared_ptr<const SolidShape> exact = make_stl_shape(b.surface, scale);
+    std::shared_ptr<const SolidShape> exact = make_placed(make_stl_shape(b.surface, scale), b.scale, turn, b.rotation_angle);
     const int D = s.dimensions;
     const double h = D == 2 ? spacing : 5 * spacing;
     double band = D == 2 ? 40 * h : 6 * h;

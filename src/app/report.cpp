@@ -142,7 +142,7 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
   std::ofstream rep(path);
   rep << r.dump() << "\n";
   rep.close();
-  if (!rep) throw RunError(path + ": cannot write the report");
+  if (!rep) throw RunError(path + ": cannot write the report" + os_reason());
 }
 
 template void write_report<2>(const std::string&, const Scene&, const Simulation<2>&, const RunOutputs<2>&,

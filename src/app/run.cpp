@@ -15,6 +15,9 @@
 
 #include "ibdem/app/progress.hpp"
 #include "ibdem/app/report.hpp"
+#include "ibdem/app/run_folder.hpp"
+#include "ibdem/app/run_header.hpp"
+#include "ibdem/app/static_checks.hpp"
 #include "ibdem/app/run_outputs.hpp"
 #include "ibdem/app/simulation.hpp"
 #include "ibdem/app/stability.hpp"
@@ -72,6 +75,38 @@ std::vector<std::string> start_warnings(const Scene& s, Simulation<D>& sim) {
   return w;
 }
 
+// The steps, frames and checkpoints ahead, with the sizes of the first
+// frame and checkpoint written (estimated where none is yet).
+template <int D>
+RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& out, const std::string& dir, double dt,
+                 std::uint64_t step0, std::uint64_t n_steps) {
+  RunPlan p;
+  const std::uint64_t sub = std::max<std::uint64_t>(1, sim.dem_steps_per_gas_step());
+  if (sim.has_particles()) p.dem_dt = dt;
+  if (sim.gas()) p.gas_dt = dt * static_cast<double>(sub);
+  p.steps = n_steps - step0;
+  p.gas_steps = sim.gas() ? p.steps / sub : 0;
+  p.start_time = static_cast<double>(step0) * dt;
+  p.end_time = static_cast<double>(n_steps) * dt;
+  const double span = p.end_time - p.start_time;
+  if (s.output.interval > 0) p.frames = static_cast<std::uint64_t>(std::floor(span / s.output.interval + 1e-9));
+  p.checkpoints = 1 + (s.output.checkpoint_interval > 0
+                           ? static_cast<std::uint64_t>(std::floor(span / s.output.checkpoint_interval + 1e-9))
+                           : 0);
+  std::error_code ec;
+  const fs::path frames = fs::path(dir) / "frames";
+  double fb = 0;
+  if (out.frames() > 0 && fs::is_directory(frames, ec))
+    for (const auto& e : fs::directory_iterator(frames, ec))
+      if (e.is_regular_file(ec)) fb += static_cast<double>(e.file_size(ec));
+  const double n = static_cast<double>(sim.particles().size());
+  const double cells = sim.gas() ? static_cast<double>(sim.gas()->grid().interior().size()) : 0.0;
+  p.frame_bytes = out.frames() > 0 ? fb / static_cast<double>(out.frames()) : 60 * n + 40 * cells;
+  const fs::path ck(out.checkpoint_path());
+  p.checkpoint_bytes = fs::exists(ck, ec) ? static_cast<double>(fs::file_size(ck, ec)) : 700 * n + 150 * cells;
+  return p;
+}
+
 // DEM steps to end_time; with gas, the nearest whole number of gas steps.
 std::uint64_t total_steps(double end_time, double dt, std::uint64_t sub) {
   if (sub > 1) return std::max<std::uint64_t>(1, std::llround(end_time / (dt * sub))) * sub;
@@ -85,7 +120,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   rec.threads = thread_count(o.threads);
   RunResult res;
   res.out_dir = o.out_dir.empty() ? (fs::path("runs") / s.name).string() : o.out_dir;
-  fs::create_directories(fs::path(res.out_dir) / "probes");
+  prepare_run_folder(res.out_dir, o.resume, o.overwrite);
   std::ofstream(fs::path(res.out_dir) / "scene.resolved.toml") << s.resolved_toml;
   std::unique_ptr<CheckpointReader> resume;
   if (o.resume) {
@@ -93,7 +128,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     check_same_scene(s, *resume);
   }
 
-  Simulation<D> sim(s, rec.threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed));
+  Simulation<D> sim(s, rec.threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed),
+                    &g_interrupted);
   const double dt = sim.dem_time_step();
   rec.limits = stability_limits(s, dt, rec.warnings);
   enforce_hard_limits(s, rec.limits);
@@ -114,11 +150,18 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const double end_time = o.end_time.value_or(s.end_time);
   const std::uint64_t n_steps = total_steps(end_time, dt, sim.dem_steps_per_gas_step());
   rec.setup_wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  rec.step = rec.step0 = sim.steps();
+  {
+    const RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
+    for (auto& w : output_warnings(s, plan)) rec.warnings.push_back(std::move(w));
+    print_run_header(std::cout, s, res.out_dir, plan, rec.warnings);
+  }
   const auto loop0 = Clock::now();
   Progress progress(end_time, o.quiet);
-  rec.step = rec.step0 = sim.steps();
   progress.start_at(static_cast<double>(rec.step0) * dt, rec.step0);
   rec.status = "completed";
+  bool estimated = false;  // the estimate of the wall time, once after a short timed start
+  std::uint64_t looked = rec.step0;
   try {
     while (rec.step < n_steps) {
       if (g_interrupted.load(std::memory_order_relaxed)) {
@@ -129,6 +172,14 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       const double t = static_cast<double>(rec.step) * dt;
       out.after_step(t, rec.step < n_steps);
       progress.update(t, rec.step, sim.particles().size());
+      if (!estimated && rec.step - looked >= 256) {
+        looked = rec.step;
+        const double w = std::chrono::duration<double>(Clock::now() - loop0).count();
+        if (w >= 2.0) {
+          estimated = true;
+          if (rec.step < n_steps) print_estimate(std::cout, w, rec.step - rec.step0, n_steps - rec.step);
+        }
+      }
     }
   } catch (const RunError& e) {
     rec.status = "failed";
@@ -147,7 +198,17 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
       rec.message = e.what();
     }
   }
-  out.finish(sim_time);
+  // A write that fails from here on fails the run too, without hiding the
+  // failure that came first.
+  auto failed_write = [&](const RunError& e) {
+    rec.message = rec.status == "failed" ? rec.message + "; then " + e.what() : std::string(e.what());
+    rec.status = "failed";
+  };
+  try {
+    out.finish(sim_time);
+  } catch (const RunError& e) {
+    failed_write(e);
+  }
   if (rec.status == "interrupted")
     rec.warnings.push_back("interrupted at t = " + std::to_string(sim_time) + " s; checkpoint written: `ibdem run " +
                            s.file + " --out " + res.out_dir + " --resume` continues");
@@ -157,7 +218,11 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
                                      " s) is kept in " + out.checkpoint_path()
                                : std::string("no checkpoint was written before the failure"));
   rec.wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-  write_report(res.out_dir, s, sim, out, rec);
+  try {
+    write_report(res.out_dir, s, sim, out, rec);
+  } catch (const RunError& e) {
+    failed_write(e);
+  }
 
   res.status = rec.status;
   res.exit_code = rec.status == "failed" ? kExitRunFailed : rec.status == "interrupted" ? kExitInterrupted : 0;
@@ -172,6 +237,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
 
 template <int D>
 void check_dim(const Scene& s, std::ostream& out) {
+  refuse_memory(s);  // first: a scene too large for the machine is refused before anything is built
   const double dt = resolve_time_step(s);
   std::vector<std::string> warnings;
   const auto limits = stability_limits(s, dt, warnings);
@@ -237,8 +303,36 @@ void check_dim(const Scene& s, std::ostream& out) {
     out << "  " << std::left << std::setw(28) << l.name << " limit " << std::setw(12) << l.limit << " s  used "
         << std::setw(12) << l.used << " s  " << (l.violated() ? (l.hard ? "REFUSED" : "WARNING") : "ok") << "  ("
         << l.detail << ")\n";
+  {  // the output schedule, as run would see it from t = 0
+    RunPlan p;
+    std::size_t n = 0;
+    for (const auto& sp : s.species) n += sp.count;
+    const int sub = s.gas ? gas_substeps(s, dt) : 1;
+    if (!s.species.empty()) p.dem_dt = dt;
+    if (s.gas) p.gas_dt = dt * sub;
+    p.end_time = s.end_time;
+    if (s.output.interval > 0) p.frames = static_cast<std::uint64_t>(std::floor(s.end_time / s.output.interval + 1e-9));
+    double cells = 1;
+    if (s.gas)
+      for (int k = 0; k < D; ++k) cells *= s.gas->cells[k];
+    else
+      cells = 0;
+    p.frame_bytes = 60.0 * n + 40 * cells;
+    p.checkpoint_bytes = 700.0 * n + 150 * cells;
+    for (auto& w : output_warnings(s, p)) warnings.push_back(std::move(w));
+  }
   for (const auto& w : warnings) out << "warning: " << w << "\n";
   enforce_hard_limits(s, limits);
+  // What run refuses before settling: the insertion tried for real, probe
+  // ids, the memory estimate, a body filling the domain.
+  std::mt19937_64 rng(s.seed);
+  const auto frame = scene_frame<D>(s);
+  const auto bodies = scene_bodies<D>(s);
+  refuse_filling_bodies<D>(s, bodies, frame);
+  const auto p = scene_particles<D>(s, rng, bodies, frame);
+  refuse_static<D>(s, p.size());
+  out << "set-up     " << p.size() << " particles placed (the run's own insertion); memory about "
+      << format_bytes(memory_estimate(s, p.size())) << " of " << format_bytes(machine_memory()) << "\n";
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "ibdem/app/insertion.hpp"
 #include "ibdem/app/body_shape.hpp"
+#include "ibdem/app/static_checks.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -33,37 +34,20 @@ MaterialTable material_table(const Scene& s) {
 }
 
 template <int D>
-Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume, SettleReport settle_report)
-    : s_(s), rng_(s.seed), threads_(threads) {
-  for (int a = 0; a < D; ++a) {
-    frame_.periodic[a] = s.periodic[a];
-    frame_.lower[a] = s.lower[a];
-    frame_.length[a] = s.upper[a] - s.lower[a];
-  }
-  make_bodies();
+Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume, SettleReport settle_report,
+                          const std::atomic<bool>* interrupt)
+    : s_(s), rng_(s.seed), threads_(threads), interrupt_(interrupt) {
+  frame_ = scene_frame<D>(s);
+  bodies_ = scene_bodies<D>(s);
   Particles<D> p;
-  InsideSolid<D> in_solid;
-  if (!bodies_.empty())
-    in_solid = [this](const Vec<D>& x, double r) {
-      for (const auto& b : bodies_)
-        if (b.distance(frame_.image_of(b, x), nullptr) < r) return true;
-      return false;
-    };
   if (resume) {
     load_particles(*resume, p);
   } else {
-    create_particles<D>(s, rng_, p, in_solid);
+    refuse_memory(s);
+    refuse_filling_bodies<D>(s, bodies_, frame_);
+    p = scene_particles<D>(s, rng_, bodies_, frame_);
+    refuse_static<D>(s, p.size());  // before any settling
   }
-  // Particles read from files must not start inside a body either.
-  for (std::size_t i = 0; i < p.size() && !bodies_.empty() && !resume; ++i)
-    for (const auto& b : bodies_) {
-      const double gap = b.distance(frame_.image_of(b, p.x[i]), nullptr);
-      if (gap < p.radius[i] * (1 - s.dem.max_overlap))
-        throw InputError(s.file + ": particle id " + std::to_string(p.id[i]) + " (from a [[particles]] file) lies " +
-                         (gap < 0 ? "inside" : "too deep against") + " body \"" + b.name() +
-                         "\" (centre " + std::to_string(gap) + " m from its surface, radius " +
-                         std::to_string(p.radius[i]) + " m); move it out of the body");
-    }
   dt_ = resolve_time_step(s);
   if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
     depth_ = D == 2 ? s.depth.value_or(1.0) : 1.0;
@@ -197,8 +181,45 @@ void Simulation<D>::make_gas(const StateReader* resume) {
 }
 
 template <int D>
-void Simulation<D>::make_bodies() {
-  if (s_.bodies.empty()) return;
+PeriodicFrame<D> scene_frame(const Scene& s) {
+  PeriodicFrame<D> f;
+  for (int a = 0; a < D; ++a) {
+    f.periodic[a] = s.periodic[a];
+    f.lower[a] = s.lower[a];
+    f.length[a] = s.upper[a] - s.lower[a];
+  }
+  return f;
+}
+
+template <int D>
+Particles<D> scene_particles(const Scene& s, std::mt19937_64& rng, const std::vector<RigidBody<D>>& bodies,
+                             const PeriodicFrame<D>& frame) {
+  Particles<D> p;
+  InsideSolid<D> in_solid;
+  if (!bodies.empty())
+    in_solid = [&](const Vec<D>& x, double r) {
+      for (const auto& b : bodies)
+        if (b.distance(frame.image_of(b, x), nullptr) < r) return true;
+      return false;
+    };
+  create_particles<D>(s, rng, p, in_solid);
+  // Particles read from files must not start inside a body either.
+  for (std::size_t i = 0; i < p.size() && !bodies.empty(); ++i)
+    for (const auto& b : bodies) {
+      const double gap = b.distance(frame.image_of(b, p.x[i]), nullptr);
+      if (gap < p.radius[i] * (1 - s.dem.max_overlap))
+        throw InputError(s.file + ": particle id " + std::to_string(p.id[i]) + " (from a [[particles]] file) lies " +
+                         (gap < 0 ? "inside" : "too deep against") + " body \"" + b.name() +
+                         "\" (centre " + std::to_string(gap) + " m from its surface, radius " +
+                         std::to_string(p.radius[i]) + " m); move it out of the body");
+    }
+  return p;
+}
+
+template <int D>
+std::vector<RigidBody<D>> scene_bodies(const Scene& s_) {
+  std::vector<RigidBody<D>> bodies_;
+  if (s_.bodies.empty()) return bodies_;
   // Distance-cache spacing for STL surfaces: a tenth of the smallest
   // particle radius (interpolation error ~ spacing^2 x curvature); without
   // particles, a tenth of the smallest gas cell.
@@ -220,6 +241,7 @@ void Simulation<D>::make_bodies() {
       throw InputError(s_.file + ": [[bodies]] \"" + b.name + "\": " + what);
     }
   }
+  return bodies_;
 }
 
 template <int D>
@@ -289,6 +311,15 @@ int Simulation<D>::advance() {
 }
 
 template <int D>
+void Simulation<D>::check_interrupt(const char* phase, std::uint64_t steps) const {
+  if (!interrupt_ || !interrupt_->load(std::memory_order_relaxed)) return;
+  std::ostringstream m;
+  m << "interrupted while " << phase << " (" << steps * dt_ << " s of it simulated, before t = 0): nothing of the "
+    << "set-up is kept; run again to start it anew (once done, it is kept as the t = 0 checkpoint)";
+  throw Interrupted(m.str());
+}
+
+template <int D>
 void Simulation<D>::settle(const SettleReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
   const int vert = s_.vertical_axis();
@@ -309,6 +340,7 @@ void Simulation<D>::settle(const SettleReport& report) {
   setup_.settled = false;
   for (auto& b : bodies_) b.stop();  // bodies at rest in their t = 0 pose
   while (n < max_steps) {
+    check_interrupt("settling", n);
     dem_->step();
     ++n;
     if (n % check_every == 0) {
@@ -355,6 +387,7 @@ void Simulation<D>::relax_overlaps() {
   const std::uint64_t max_steps = static_cast<std::uint64_t>(s_.dem.settle_max_time / dt_);
   std::uint64_t n = 0;
   while (n < max_steps && dem_->max_overlap_ratio() > kDone) {
+    check_interrupt("pushing overlapping particles apart", n);
     dem_->step();
     ++n;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -403,6 +436,14 @@ void Simulation<D>::assign_bands() {
 
 template GasGrid<2> gas_grid<2>(const Scene&, double);
 template GasGrid<3> gas_grid<3>(const Scene&, double);
+template PeriodicFrame<2> scene_frame<2>(const Scene&);
+template PeriodicFrame<3> scene_frame<3>(const Scene&);
+template std::vector<RigidBody<2>> scene_bodies<2>(const Scene&);
+template std::vector<RigidBody<3>> scene_bodies<3>(const Scene&);
+template Particles<2> scene_particles<2>(const Scene&, std::mt19937_64&, const std::vector<RigidBody<2>>&,
+                                         const PeriodicFrame<2>&);
+template Particles<3> scene_particles<3>(const Scene&, std::mt19937_64&, const std::vector<RigidBody<3>>&,
+                                         const PeriodicFrame<3>&);
 template class Simulation<2>;
 template class Simulation<3>;
 

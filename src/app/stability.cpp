@@ -143,9 +143,26 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
                  "_body_" + b.name);
     if (s.gas) body_gas_limits(s, dt, b, e, out, warnings);
     body_outside_warning(s, b, e, warnings);
+    body_units_warning(s, b, e, warnings);
   }
   if (s.gas) gas_limits(s, dt, rmin, out, warnings);
   return out;
+}
+
+// A surface read in metres whose box is 100 x (or more) the domain's
+// largest side: most CAD exports are in millimetres.
+void body_units_warning(const Scene& s, const BodySpec& b, const BodyExtent& e, std::vector<std::string>& warnings) {
+  if (b.shape != ShapeKind::Surface || b.units != "m") return;
+  double part = 0, domain = 0;
+  for (int k = 0; k < s.dimensions; ++k) {
+    const double ext = e.upper[k] - e.lower[k];
+    if (ext < 1e29) part = std::max(part, ext);
+    domain = std::max(domain, s.upper[k] - s.lower[k]);
+  }
+  if (part >= 100 * domain)
+    warnings.push_back("[[bodies]] \"" + b.name + "\": its surface, read in metres, spans " + num(part) + " m, " +
+                       num(part / domain) + " x the domain's " + num(domain) + " m: is the file in millimetres? Then " +
+                       "set units = \"mm\"");
 }
 
 // A body whose solid never reaches the domain takes no part in the run
@@ -187,7 +204,9 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   std::shared_ptr<const SolidShape> shape;
   try {
     if (b.shape == ShapeKind::Surface)
-      shape = make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"));
+      shape = make_placed(
+          make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units")), b.scale,
+          {{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}}, b.rotation_angle);
     else
       shape = make_body_shape(s, b, 1.0);
   } catch (const InputError& e) {

@@ -3,6 +3,7 @@
 // its own run; the chosen probe summary of every run is compared with the
 // reference and the error is fitted against the resolution and the cost.
 #include "ibdem/app/study.hpp"
+#include "ibdem/app/run_folder.hpp"
 
 #include <toml++/toml.h>
 
@@ -300,8 +301,10 @@ StudyResult run_study(const StudyOptions& o, std::ostream& log) {
     ro.end_time = o.end_time;
     ro.threads = o.threads;
     ro.quiet = o.quiet;
+    ro.overwrite = true;  // the study's own folders: a study run again replaces its runs, and says so
     log << "ibdem study: run " << i + 1 << "/" << res.runs.size() << ": " << o.key << " = " << r.value << " -> "
-        << r.dir << "\n" << std::flush;
+        << r.dir << (earlier_run_outputs(r.dir).empty() ? "" : " (replacing the earlier run there)") << "\n"
+        << std::flush;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       const RunResult rr = run_scene(scenes[i], ro);
@@ -335,6 +338,10 @@ StudyResult run_study(const StudyOptions& o, std::ostream& log) {
       if (std::string(e.what()).rfind("study: --metric", 0) == 0) throw;
       r.status = "refused";
       r.message = e.what();
+    } catch (const Interrupted& e) {
+      r.status = "interrupted";
+      r.message = e.what();
+      interrupted = true;
     } catch (const std::exception& e) {
       r.status = "failed";
       r.message = e.what();

@@ -46,7 +46,17 @@ std::string hex(std::uint64_t x) {
 }
 
 // HDF5 prints its own error stack on every failed call unless told not to.
-void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+// Nor may it close files at exit: after a failed write (a full disk, the
+// file-size limit) its own clean-up at exit crashed inside H5F__close_cb
+// (exit status 139 instead of the run's 1); the system closes them.
+void quiet_hdf5() {
+  static const bool once = [] {
+    H5dont_atexit();  // before any other HDF5 call
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 }  // namespace
 
@@ -57,7 +67,7 @@ struct CheckpointWriter::File {
   std::map<std::string, std::pair<std::string, std::uint64_t>> index;  // name -> ("kind rows width", hash)
 
   void check(herr_t r, const std::string& what) const {
-    if (r < 0) throw RunError(tmp + ": HDF5 could not " + what);
+    if (r < 0) throw RunError(tmp + ": HDF5 could not " + what + os_reason());
   }
   void dataset(const std::string& name, hid_t type, const void* data, std::size_t rows, std::size_t width,
                std::size_t elem_bytes, char kind) {
@@ -133,7 +143,7 @@ void CheckpointWriter::commit() {
   f_->text("_checksum", hex(all.h));
   if (H5Fflush(f_->id, H5F_SCOPE_GLOBAL) < 0 || H5Fclose(f_->id) < 0) {
     f_->id = -1;
-    throw RunError(f_->tmp + ": HDF5 could not close the checkpoint file");
+    throw RunError(f_->tmp + ": HDF5 could not close the checkpoint file" + os_reason());
   }
   f_->id = -1;
   std::error_code ec;

@@ -3,6 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkClipPolyData.h>
 #include <vtkFieldData.h>
+#include <vtkObject.h>
 #include <vtkStringArray.h>
 #include <vtkCellData.h>
 #include <vtkPolyData.h>
@@ -53,6 +54,9 @@ vtkSmartPointer<vtkStringArray> name_array(const char* name, vtkIdType n) {
 }  // namespace
 
 FrameSeries::FrameSeries(std::string run_dir, FrameLabels labels) : dir_(std::move(run_dir)), labels_(std::move(labels)) {
+  // A failed write is reported once, by the RunError naming the file, not
+  // also by VTK's pipeline log on the terminal.
+  vtkObject::GlobalWarningDisplayOff();
   std::error_code ec;
   fs::create_directories(fs::path(dir_) / "frames", ec);
   if (ec || !fs::is_directory(fs::path(dir_) / "frames"))
@@ -287,7 +291,9 @@ void FrameSeries::add_frame(vtkXMLWriter* wr, double t, const std::string& group
   wr->SetFileName((fs::path(dir_) / name).c_str());
   wr->SetDataModeToBinary();  // inline: Debian 12's ParaView cannot read appended data (header)
   wr->SetCompressorTypeToZLib();
-  if (wr->Write() != 1) throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame");
+  errno = 0;
+  if (wr->Write() != 1 || wr->GetErrorCode() != 0)
+    throw RunError((fs::path(dir_) / name).string() + ": cannot write the VTK frame" + os_reason());
   entries_.push_back({t, group, part, name});
   write_pvd();
 }
@@ -303,9 +309,12 @@ void FrameSeries::write_pvd() const {
       o << "    <DataSet timestep=\"" << e.t << "\" group=\"" << e.group << "\" part=\"" << e.part << "\" name=\""
         << e.group << "\" file=\"" << e.file << "\"/>\n";
     o << "  </Collection>\n</VTKFile>\n";
-    if (!o) throw RunError(tmp.string() + ": cannot write the series");
+    o.close();
+    if (!o) throw RunError(tmp.string() + ": cannot write the series" + os_reason());
   }
-  fs::rename(tmp, path);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw RunError(path.string() + ": cannot replace the series (" + ec.message() + ")");
 }
 
 void FrameSeries::save_state(StateWriter& w) const {

@@ -22,21 +22,22 @@ void keep_first_lines(const std::string& path, std::size_t n) {
   in.close();
   std::ofstream out(path, std::ios::trunc);
   out << text;
-  if (!out) throw RunError(path + ": cannot rewrite it");
+  if (!out) throw RunError(path + ": cannot rewrite it" + os_reason());
 }
 
 void SeriesWriter::open(const std::string& path, std::vector<std::string> columns) {
   cols_ = std::move(columns);
+  path_ = path;
   if (resumed_) {
     keep_first_lines(path, rows_ + 1);
     out_.open(path, std::ios::app);
-    if (!out_) throw RunError(path + ": cannot write the probe file");
+    if (!out_) throw RunError(path + ": cannot write the probe file" + os_reason());
     out_ << std::setprecision(12);
     if (last_.size() != cols_.size()) throw InputError(path + ": the checkpoint has another column count");
     return;
   }
   out_.open(path);
-  if (!out_) throw RunError(path + ": cannot write the probe file");
+  if (!out_) throw RunError(path + ": cannot write the probe file" + os_reason());
   for (std::size_t i = 0; i < cols_.size(); ++i) out_ << (i ? "," : "") << cols_[i];
   out_ << "\n" << std::setprecision(12);
   last_.assign(cols_.size(), 0.0);
@@ -64,6 +65,13 @@ void SeriesWriter::row(const std::vector<double>& v) {
   }
   out_ << "\n";
   ++rows_;
+  if (!out_) throw RunError(path_ + ": cannot write the probe file" + os_reason());
+}
+
+void SeriesWriter::flush() {
+  errno = 0;
+  out_.flush();
+  if (!out_) throw RunError(path_ + ": cannot write the probe file" + os_reason());
 }
 
 Summary SeriesWriter::summary(const std::string& suffix) const {

@@ -503,6 +503,19 @@ class Loader {
         r.record("shape", std::move(os));
       }
       b.invert = r.boolean("invert");
+      b.scale = r.number("scale");
+      if (const toml::table* rot = r.table("rotation")) {
+        toml::table orot;
+        TableReader rr(*rot, schema::table("bodies[].rotation"), file_, where + " rotation", orot);
+        b.rotation_axis = to3(rr.numbers("axis", 3));
+        b.rotation_angle = rr.number("angle");
+        const Vec3d& ax = b.rotation_axis;
+        if (ax[0] == 0 && ax[1] == 0 && ax[2] == 0) rr.fail("axis", "must not be zero, e.g. [0.0, 0.0, 1.0]");
+        if (s.dimensions == 2 && (ax[0] != 0 || ax[1] != 0) && std::fmod(b.rotation_angle, 360.0) != 0)
+          rr.fail("axis", "a 2-D scene turns bodies about z only: use [0.0, 0.0, 1.0]");
+        if (!std::isfinite(b.rotation_angle)) rr.fail("angle", "must be a finite number of degrees");
+        r.record("rotation", std::move(orot));
+      }
       b.position = to3(r.numbers("position", s.dimensions));
       const toml::node* m = r.node("motion");
       BodyMotion& mo = b.motion;

@@ -178,8 +178,8 @@ std::optional<std::vector<double>> TableReader::numbers_opt(std::string_view key
   const toml::array* a = n->as_array();
   if (!a) fail(key, "wrong type, " + need(k));
   if (count && a->size() != count)
-    fail(key, "needs exactly " + std::to_string(count) + " numbers (one per axis of a " +
-                  std::to_string(count) + "-D scene)");
+    fail(key, "needs exactly " + std::to_string(count) + " numbers" +
+                  (count == 2 ? " ([x, y])" : count == 3 ? " ([x, y, z])" : ""));
   if (!count && a->empty()) fail(key, "needs at least one number");
   std::vector<double> v;
   toml::array res;

@@ -107,7 +107,7 @@ std::string slurp(const fs::path& p) {
 TEST_CASE("report.json, probes and the resolved scene", "[unit][run]") {
   fs::create_directories("run_outputs");
   std::ofstream("run_outputs/scene.toml") << kScene;
-  const std::string cmd = std::string(IBDEM_BINARY) + " run run_outputs/scene.toml --out run_outputs/out --quiet > run_outputs/log.txt 2>&1";
+  const std::string cmd = std::string(IBDEM_BINARY) + " run run_outputs/scene.toml --out run_outputs/out --quiet --overwrite > run_outputs/log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/out/report.json");
   for (const char* key : {"scene", "status", "sim_time", "wall_seconds", "dem_steps", "gas_steps", "dem_time_step",
@@ -163,7 +163,7 @@ TEST_CASE("SIGTERM stops a run with exit code 130 and status interrupted", "[uni
   const pid_t pid = fork();
   if (pid == 0) {
     freopen("run_outputs/long_log.txt", "w", stdout);
-    execl(IBDEM_BINARY, IBDEM_BINARY, "run", "run_outputs/long.toml", "--out", "run_outputs/long", "--quiet",
+    execl(IBDEM_BINARY, IBDEM_BINARY, "run", "run_outputs/long.toml", "--out", "run_outputs/long", "--quiet", "--overwrite",
           static_cast<char*>(nullptr));
     _exit(99);
   }
@@ -233,7 +233,7 @@ type = "gas_mass"
 interval = 1e-4
 )";
   const std::string cmd = std::string(IBDEM_BINARY) +
-                          " run run_outputs/gas.toml --out run_outputs/gas --quiet > run_outputs/gas_log.txt 2>&1";
+                          " run run_outputs/gas.toml --out run_outputs/gas --quiet --overwrite > run_outputs/gas_log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/gas/report.json");
   CHECK(r.find("\"gas_steps\": 20") != std::string::npos);  // 1 ms / 5e-5 s
@@ -354,7 +354,7 @@ thickness = 0.4e-3
 interval = 0.0
 )";
   const std::string cmd = std::string(IBDEM_BINARY) +
-                          " run run_outputs/bodies.toml --out run_outputs/bodies --quiet > run_outputs/bodies_log.txt 2>&1";
+                          " run run_outputs/bodies.toml --out run_outputs/bodies --quiet --overwrite > run_outputs/bodies_log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/bodies/report.json");
   for (const char* key : {"\"bodies\": [", "\"force_gas\":", "\"force_contact\":", "\"I\":", "\"t_mean\":",
@@ -434,7 +434,7 @@ body = "box"
 interval = 1e-4
 )";
   const std::string cmd = std::string(IBDEM_BINARY) +
-                          " run run_outputs/box.toml --out run_outputs/box --quiet > run_outputs/box_log.txt 2>&1";
+                          " run run_outputs/box.toml --out run_outputs/box --quiet --overwrite > run_outputs/box_log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/box/report.json");
   CHECK(r.find("\"gas_time_step\": null") != std::string::npos);
@@ -503,7 +503,7 @@ from = 0.5e-3
 interval = 1e-4
 )";
   const std::string cmd = std::string(IBDEM_BINARY) +
-                          " run run_outputs/fall.toml --out run_outputs/fall --quiet > run_outputs/fall_log.txt 2>&1";
+                          " run run_outputs/fall.toml --out run_outputs/fall --quiet --overwrite > run_outputs/fall_log.txt 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string r = slurp("run_outputs/fall/report.json");
   // The first "key": value after `within` ("" = from the start).

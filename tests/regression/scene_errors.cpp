@@ -58,7 +58,13 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 void expect_error(const std::string& name, const std::string& text, std::initializer_list<std::string> fragments,
                   const std::string& command = "check") {
   const std::string path = write_scene(name, text);
-  const CommandResult r = run_ibdem(command + " " + path);
+  // A run gets a folder of its own (a folder holding an earlier run is refused).
+  std::string out;
+  if (command == "run") {
+    out = " --out scene_errors/run_" + name;
+    fs::remove_all("scene_errors/run_" + name);
+  }
+  const CommandResult r = run_ibdem(command + " " + path + out);
   INFO(r.out);
   CHECK(r.code == 2);
   CHECK(r.out.find(path) != std::string::npos);
@@ -72,6 +78,7 @@ TEST_CASE("a valid scene checks and runs", "[unit][scene]") {
   const CommandResult c = run_ibdem("check " + path);
   INFO(c.out);
   CHECK(c.code == 0);
+  fs::remove_all("scene_errors/valid_run");
   const CommandResult r = run_ibdem("run " + path + " --out scene_errors/valid_run --quiet --threads 1");
   INFO(r.out);
   CHECK(r.code == 0);
@@ -298,4 +305,45 @@ TEST_CASE("wall faces that cannot run are refused", "[unit][scene][walls]") {
   CHECK(r.out.find("wall       x_lower: glass, at rest") != std::string::npos);
   // The stability report takes the wall's speed on top of the impact speed.
   CHECK(r.out.find("glass-wall y_upper (steel) at") != std::string::npos);
+}
+
+TEST_CASE("check refuses what run would refuse before settling", "[unit][scene]") {
+  // An insertion that cannot fit: tried for real, as the run does.
+  expect_error("insert_overfull", replace(kBase, "count = 20", "count = 5000"), {"could place only", "of 5000"});
+  // A traced particle id beyond the count.
+  expect_error("probe_id_beyond",
+               kBase + "\n[[probes]]\nname = \"tr\"\ntype = \"trace\"\nids = [3, 20]\n", {"particle id 20", "0 to 19"});
+  // Cells whose memory exceeds any machine of ours.
+  expect_error("memory_estimate", kBase + "\n[gas]\ncells = [100000, 100000]\n", {"needs about", "GB", "this machine has"});
+  // A body whose solid covers the domain.
+  expect_error("body_fills_domain",
+               kBase + "\n[[bodies]]\nname = \"slab\"\nmaterial = \"glass\"\nposition = [0.001, 0.001]\n"
+                       "shape = { type = \"box\", half_extents = [0.01, 0.01, 0.01] }\n",
+               {"\"slab\" fills the whole domain"});
+  // The same refusals from run, before any settling.
+  expect_error("probe_id_beyond_run",
+               kBase + "\n[[probes]]\nname = \"tr\"\ntype = \"trace\"\nids = [3, 20]\n", {"particle id 20"}, "run");
+}
+
+TEST_CASE("bodies placed by scale and rotation; a surface in metres far larger than the domain is warned about",
+          "[unit][scene][ibm]") {
+  const std::string body = "\n[[bodies]]\nname = \"b\"\nmaterial = \"glass\"\nposition = [0.001, 0.0015]\n";
+  const std::string box = "shape = { type = \"box\", half_extents = [1e-4, 5e-5, 1e-3] }\n";
+  expect_error("rotation_zero_axis", kBase + body + box + "rotation = { axis = [0.0, 0.0, 0.0], angle = 30.0 }\n",
+               {"rotation", "axis", "must not be zero"});
+  expect_error("rotation_2d_x", kBase + body + box + "rotation = { axis = [1.0, 0.0, 0.0], angle = 30.0 }\n",
+               {"axis", "turns bodies about z only"});
+  expect_error("scale_negative", kBase + body + box + "scale = -2.0\n", {"scale"});
+  const std::string ok = write_scene("placed", kBase + body + box + "scale = 2.0\nrotation = { angle = 90.0 }\n");
+  const CommandResult r = run_ibdem("check " + ok);
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(r.out.find("scaled by 2, turned 90 deg about (0, 0, 1)") != std::string::npos);
+  // A 10 mm cube read in metres beside a 2 mm domain.
+  const std::string cube = std::string(IBDEM_TEST_DATA) + "/data/geometry/cube_ascii.stl";
+  const std::string big = write_scene("units_m", kBase + body + "surface = \"" + cube + "\"\n");
+  const CommandResult w = run_ibdem("check " + big);
+  INFO(w.out);
+  CHECK(w.out.find("read in metres, spans 10 m") != std::string::npos);
+  CHECK(w.out.find("units = \"mm\"") != std::string::npos);
 }

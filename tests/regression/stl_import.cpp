@@ -222,6 +222,16 @@ TEST_CASE("ibdem geometry: exit 0 for a usable surface, 2 with the message other
   const CommandResult cube = run_ibdem("geometry " + kData + "cube_ascii.stl --units mm");
   CHECK(cube.code == 0);
   CHECK(contains(cube.out, "1e-06 m^3"));
+  // The box in metres and in the file's millimetres; no units warning.
+  CHECK(contains(cube.out, "(0, 0, 0) .. (0.01, 0.01, 0.01) m\n"));
+  CHECK(contains(cube.out, "(0, 0, 0) .. (10, 10, 10) mm (the file's units)"));
+  CHECK_FALSE(contains(cube.out, "warning"));
+  // The same file read in metres: a 10 m part, likely millimetres.
+  const CommandResult metres = run_ibdem("geometry " + kData + "cube_ascii.stl");
+  INFO(metres.out);
+  CHECK(metres.code == 0);
+  CHECK(contains(metres.out, "warning: read in metres the part spans 10 m"));
+  CHECK(contains(metres.out, "--units mm"));
   struct Bad {
     std::string file;
     const char* words;

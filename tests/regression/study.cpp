@@ -140,6 +140,7 @@ TEST_CASE("ibdem run and check take --set; a bad one exits 2", "[unit][study]") 
   INFO(bad.out);
   CHECK(bad.code == 2);
   CHECK(bad.out.find("--set dem.rayleigh_fraction=1.5") != std::string::npos);
+  fs::remove_all("study_test/run");
   const CommandResult run = run_ibdem("run " + kHertz + " --set dem.rayleigh_fraction=0.3 --out study_test/run --quiet --threads 1");
   INFO(run.out);
   CHECK(run.code == 0);

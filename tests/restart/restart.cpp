@@ -245,3 +245,32 @@ TEST_CASE("settling is kept at once: killed after it, --resume ends as the unint
   CHECK(differing_entries(full + "/checkpoint.h5", cut + "/checkpoint.h5").empty());
   require_same_outputs(full, cut);
 }
+
+TEST_CASE("settling answers SIGINT within 2 s with exit 130", "[restart]") {
+  // A settling that would not end by itself (settle_speed far below reach,
+  // settle_max_time 100 s): before t = 0 nothing can be kept, but the stop
+  // must come at once, with the reason.
+  const std::string cut = fresh_dir("settle_sigint");
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (std::freopen((cut + ".log").c_str(), "w", stderr) == nullptr) _exit(99);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(99);
+    execl(IBDEM_BINARY, IBDEM_BINARY, "run", kScene2.c_str(), "--out", cut.c_str(), "--quiet", "--threads", "1",
+          "--set", "dem.settle_speed=1e-12", "--set", "dem.settle_max_time=100", static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // well into settling (it takes > 100 s)
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(WIFEXITED(st));
+  CHECK(WEXITSTATUS(st) == 130);
+  CHECK(waited < 2.0);
+  const std::string err = slurp(cut + ".log");
+  INFO(err);
+  CHECK(err.find("interrupted while settling") != std::string::npos);
+  CHECK_FALSE(fs::exists(fs::path(cut) / "checkpoint.h5"));
+}

@@ -45,6 +45,7 @@ void run(const std::string& scene, const std::string& out, const std::string& ex
   const std::string cmd = std::string(IBDEM_BINARY) + " run " + scene + " --out " + out + " --quiet " + extra + " > " +
                           out + ".log 2>&1";
   fs::create_directories(fs::path(out).parent_path());
+  fs::remove_all(out);
   REQUIRE(std::system(cmd.c_str()) == 0);
 }
 

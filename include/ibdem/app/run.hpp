@@ -20,6 +20,7 @@ struct RunOptions {
   int threads = 0;                     // 0 = all cores
   bool quiet = false;
   bool resume = false;
+  bool overwrite = false;              // --overwrite: replace an earlier run in out_dir
   // Called after each VTK frame is written (frames/*_<index>.*, listed in
   // series.pvd): `ibdem run` renders frames while the run goes on with it.
   std::function<void(const std::string& out_dir, std::size_t index, double t)> on_frame;

@@ -3,6 +3,7 @@
 // by step: particles (step 1, Eqs. 1-2), void fractions (step 3), the gas
 // (steps 4-9) with its drag on the particles; the bodies (step 2) plug in
 // beside them.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -48,7 +49,10 @@ class Simulation {
   // `settle_report` (if set) is told the settling's simulated time and rms
   // particle speed every 1e-4 s of it (run.cpp prints a line now and then).
   using SettleReport = std::function<void(double t, double rms_speed)>;
-  Simulation(const Scene& s, int threads, const StateReader* resume = nullptr, SettleReport settle_report = {});
+  // `interrupt` (if set) is polled every DEM step of settling and
+  // relaxing: once true they stop by throwing Interrupted.
+  Simulation(const Scene& s, int threads, const StateReader* resume = nullptr, SettleReport settle_report = {},
+             const std::atomic<bool>* interrupt = nullptr);
 
   // The whole state (checkpoint.h5): clock, random state, particles and
   // contacts, bodies, gas; continuing from it is bit-identical.
@@ -99,9 +103,10 @@ class Simulation {
   const Scene& s_;
   std::mt19937_64 rng_;
   int threads_ = 1;
+  const std::atomic<bool>* interrupt_ = nullptr;
+  void check_interrupt(const char* phase, std::uint64_t steps) const;
   double dt_ = 0;
   void make_gas(const StateReader* resume);
-  void make_bodies();
   // Step 2 of the procedure, before each DEM step: prescribed bodies to
   // their pose at t + dt; free bodies by Eqs. 28-29 with the last forces.
   void move_bodies();
@@ -130,6 +135,17 @@ GasGrid<D> gas_grid(const Scene& s, double mean_diameter);
 
 // Domain walls of the non-periodic faces.
 std::vector<FlatWall> domain_walls(const Scene& s);
+
+// The set-up a run starts from, also tried by `ibdem check`: the periodic
+// frame, the bodies in their t = 0 poses, and the particles (inserted with
+// rng, kept out of the bodies). Throw InputError as a run would.
+template <int D>
+PeriodicFrame<D> scene_frame(const Scene& s);
+template <int D>
+std::vector<RigidBody<D>> scene_bodies(const Scene& s);
+template <int D>
+Particles<D> scene_particles(const Scene& s, std::mt19937_64& rng, const std::vector<RigidBody<D>>& bodies,
+                             const PeriodicFrame<D>& frame);
 
 // The effective properties of every material pair the scene's [[contacts]] name.
 MaterialTable material_table(const Scene& s);

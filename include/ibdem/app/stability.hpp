@@ -57,5 +57,7 @@ void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const Bod
                      std::vector<std::string>& warnings);
 // Warns when a body's solid never reaches the domain (position or units).
 void body_outside_warning(const Scene& s, const BodySpec& b, const BodyExtent& e, std::vector<std::string>& warnings);
+// A surface read in metres 100 x (or more) larger than the domain: likely millimetres.
+void body_units_warning(const Scene& s, const BodySpec& b, const BodyExtent& e, std::vector<std::string>& warnings);
 
 }  // namespace ibdem

@@ -55,5 +55,10 @@ std::unique_ptr<SolidShape> make_cylinder(double radius, Vec<3> axis, double len
 std::unique_ptr<SolidShape> make_box(Vec<3> half_extents);
 // The complement: the solid outside the surface (a box or pipe container).
 std::unique_ptr<SolidShape> make_inverted(std::unique_ptr<SolidShape> inner);
+// Scaled by `scale`, then turned by `angle_degrees` about `axis` (non-zero),
+// both about the shape's own origin (placed_shape.cpp); the inner shape
+// itself when scale is 1 and the angle 0.
+std::unique_ptr<SolidShape> make_placed(std::unique_ptr<SolidShape> inner, double scale, Vec<3> axis,
+                                        double angle_degrees);
 
 }  // namespace ibdem

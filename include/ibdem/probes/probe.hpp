@@ -27,7 +27,8 @@ class SeriesWriter {
   // checkpoint had counted instead, and appends after them.
   void open(const std::string& path, std::vector<std::string> columns);
   void row(const std::vector<double>& values);
-  void flush() { out_.flush(); }
+  // Throws RunError naming the file if the rows could not be written.
+  void flush();
   // "<column>_final" and "<column>_mean" for every column but t.
   Summary summary(const std::string& suffix = "") const;
   void save_state(StateWriter& w, const std::string& at) const;
@@ -35,6 +36,7 @@ class SeriesWriter {
 
  private:
   bool resumed_ = false;
+  std::string path_;
   std::ofstream out_;
   std::vector<std::string> cols_;
   std::vector<double> last_, sum_;

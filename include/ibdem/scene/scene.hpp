@@ -57,6 +57,9 @@ struct BodySpec {
   double radius = 0, length = 0;
   Vec3d axis{}, half_extents{};
   bool invert = false;
+  double scale = 1;                   // about the shape's origin, before rotation and position
+  Vec3d rotation_axis{0, 0, 1};
+  double rotation_angle = 0;          // degrees
   Vec3d position{};
   BodyMotion motion;          // the law, its direction and axis unit vectors
 };

@@ -62,5 +62,9 @@ const TableSpec& table(std::string_view path);
 
 // The schema as Markdown (for `ibdem --help-scene` and docs/scene-reference.md).
 std::string describe();
+// One table and the tables inside it (`ibdem --help-scene gas`: [gas],
+// [gas.boundaries], ...); brackets are optional. Throws InputError, listing
+// the tables, for a name that is none.
+std::string describe(std::string_view table);
 
 }  // namespace ibdem::schema

@@ -1,5 +1,7 @@
 #pragma once
 // The two ways a command fails (interface: exit codes).
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +15,15 @@ struct InputError : std::runtime_error {
 
 // The run failed (non-finite values, instability, I/O): exit code 1.
 struct RunError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// " (the system's reason)" of the last failed system call, for a message
+// about a write that failed; "" if the system gave none.
+inline std::string os_reason() { return errno ? std::string(" (") + std::strerror(errno) + ")" : std::string(); }
+
+// Ctrl-C or SIGTERM in a phase that cannot be kept (settling): exit 130.
+struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
