@@ -75,10 +75,13 @@ const CommandHelp kCommands[] = {
   several DIRs: the same probe of each run on one plot, one line per run,
   into the first DIR as renders/plot_<probe>_overlay.png
 )"},
-    {"geometry", "ibdem geometry FILE.stl [--units mm]",
+    {"geometry", "ibdem geometry FILE.stl [--units mm] [--repair OUT.stl]",
      R"(geometry: read an STL surface as a body would, report its size, triangles, whether
-  it is closed and consistently oriented, and the problems found (exit 2 if it is
-  not usable as an immersed body). --units mm: the file is in millimetres.
+  it is closed and consistently oriented, what was repaired (small holes filled,
+  self-intersections removed, each where, with the volume change and the largest
+  vertex move) and the problems left (exit 2 if it is not usable as an immersed body).
+  --units mm      the file is in millimetres
+  --repair OUT    write the surface as the bodies use it (binary STL, the file's units)
 )"},
     {"study", "ibdem study SCENE.toml --vary KEY=V1,V2,... --metric PROBE.VALUE [--reference X] [--out DIR]\n"
               "            [--finest first|last] [--end-time T] [--threads N] [--set KEY=VALUE ...]",
@@ -331,18 +334,25 @@ int cmd_plot(const std::vector<std::string>& a) {
 // The STL pipeline's report (stl_surface.hpp); exit 0 if the surface can
 // bound an immersed body, else the problems as bad input (exit 2).
 int cmd_geometry(const std::vector<std::string>& a) {
-  std::string file, units = "m";
+  std::string file, units = "m", repair_out;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a[i] == "--units") {
       if (i + 1 >= a.size()) bad_option("--units needs a value (m or mm)");
       units = a[++i];
+    } else if (a[i] == "--repair") {
+      if (i + 1 >= a.size() || a[i + 1].empty()) bad_option("--repair needs the file to write, e.g. --repair fixed.stl");
+      repair_out = a[++i];
     } else if (!a[i].empty() && a[i][0] == '-') bad_option("geometry: unknown option " + a[i]);
     else if (file.empty()) file = a[i];
     else bad_option("geometry: more than one file given (" + file + ", " + a[i] + ")");
   }
   if (file.empty()) bad_option("geometry: no STL file given");
   const double scale = ibdem::stl_unit_scale(units, "--units");
-  const ibdem::SurfaceReport r = ibdem::inspect_stl(file, scale);
+  ibdem::TriangleSurface repaired;
+  const ibdem::SurfaceReport r = ibdem::inspect_stl(file, scale, &repaired);
+  if (!repair_out.empty() && std::filesystem::exists(repair_out) &&
+      std::filesystem::equivalent(repair_out, file))
+    bad_option("geometry: --repair " + repair_out + " is the file read; write the repaired surface to another file");
   const auto point = [](const ibdem::Vec<3>& p) {
     std::ostringstream s;
     s << std::setprecision(6) << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
@@ -382,7 +392,13 @@ int cmd_geometry(const std::vector<std::string>& a) {
       << "exports are), give --units mm here and units = \"mm\" in [[bodies]]\n";
   for (const auto& p : r.problems) o << "  problem: " << p << "\n";
   if (!r.usable()) throw ibdem::InputError(ibdem::problems_message(r));
-  o << "ibdem: " << file << " is a closed surface; usable as an immersed body\n";
+  o << "ibdem: " << file << " is a closed surface" << (r.repaired() ? " once repaired" : "")
+    << "; usable as an immersed body\n";
+  if (!repair_out.empty()) {
+    ibdem::write_stl(repair_out, repaired, scale, "ibdem geometry --repair of " + std::filesystem::path(file).filename().string());
+    o << "ibdem: wrote the " << (r.repaired() ? "repaired" : "checked (unchanged)") << " surface to " << repair_out
+      << " (" << repaired.triangles.size() << " triangles, " << units << ")\n";
+  }
   return ibdem::kExitDone;
 }
 

@@ -131,6 +131,23 @@ def repairable_cube(side):
     return tris
 
 
+def holed_sphere(radius, levels):
+    """An icosphere without two adjacent triangles: a small hole of four edges."""
+    tris = icosphere(radius, levels)
+    first = tris[0]
+    other = next(i for i, t in enumerate(tris[1:], 1) if len(set(t) & set(first)) == 2)
+    return [t for i, t in enumerate(tris) if i not in (0, other)]
+
+
+def sphere_with_boss(radius, levels, boss_radius, boss_levels):
+    """A sphere and a small sphere centred on its surface (at +z), in one
+    file: two shells crossing along a small circle, as a CAD export of a
+    part with an unmerged boss."""
+    big = icosphere(radius, levels)
+    boss = [tuple((v[0], v[1], v[2] + radius) for v in t) for t in icosphere(boss_radius, boss_levels)]
+    return big + boss
+
+
 def main():
     geo = os.path.join(ROOT, "geometry")
     data = os.path.join(ROOT, "tests", "data", "geometry")
@@ -159,6 +176,10 @@ def main():
     write_binary(os.path.join(data, "two_boxes_overlapping.stl"), box((0, 0, 0), (10, 10, 10)) + box((5, 5, 5), (15, 15, 15)),
                  "ibdem test: two overlapping cubes")
     write_ascii(os.path.join(data, "sphere_ascii.stl"), icosphere(1.0, 2), "icosphere_r1mm_320")
+    write_binary(os.path.join(data, "sphere_with_boss.stl"), sphere_with_boss(10.0, 4, 0.8, 2),
+                 "ibdem test: sphere r 10 mm with an unmerged boss r 0.8 mm at +z")
+    write_binary(os.path.join(data, "sphere_holed.stl"), holed_sphere(10.0, 3),
+                 "ibdem test: sphere r 10 mm, 1280 triangles less two: a hole")
     whole = os.path.join(data, "cube_binary.stl")
     with open(whole, "rb") as f:
         b = f.read()

@@ -144,6 +144,7 @@ std::vector<StepLimit> stability_limits(const Scene& s, double dt, std::vector<s
     if (s.gas) body_gas_limits(s, dt, b, e, out, warnings);
     body_outside_warning(s, b, e, warnings);
     body_units_warning(s, b, e, warnings);
+    if (!e.repair.empty()) warnings.push_back("[[bodies]] \"" + b.name + "\" surface " + b.surface + ": " + e.repair);
   }
   if (s.gas) gas_limits(s, dt, rmin, out, warnings);
   return out;
@@ -203,12 +204,17 @@ BodyExtent body_extent(const Scene& s, const BodySpec& b) {
   BodyExtent e;
   std::shared_ptr<const SolidShape> shape;
   try {
-    if (b.shape == ShapeKind::Surface)
-      shape = make_placed(
-          make_stl_shape(b.surface, stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units")), b.scale,
-          {{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}}, b.rotation_angle);
-    else
+    if (b.shape == ShapeKind::Surface) {
+      SurfaceReport report;
+      shape = make_placed(make_stl_shape(b.surface,
+                                         stl_unit_scale(b.units, s.file + ": [[bodies]] \"" + b.name + "\" units"),
+                                         &report),
+                          b.scale, {{b.rotation_axis[0], b.rotation_axis[1], b.rotation_axis[2]}}, b.rotation_angle);
+      for (const auto& n : report.notes)
+        if (n.rfind("repaired: ", 0) == 0) e.repair = n;
+    } else {
       shape = make_body_shape(s, b, 1.0);
+    }
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (what.rfind(s.file, 0) == 0) throw;

@@ -410,8 +410,13 @@ std::unique_ptr<SolidShape> make_mesh_shape(const TriangleSurface& surface, cons
   return std::make_unique<MeshShape>(surface, name);
 }
 
-std::unique_ptr<SolidShape> make_stl_shape(const std::string& path, double scale) {
-  return make_mesh_shape(load_stl_surface(path, scale), "STL " + path);
+std::unique_ptr<SolidShape> make_stl_shape(const std::string& path, double scale, SurfaceReport* report) {
+  SurfaceReport r;
+  TriangleSurface s = load_stl_surface(path, scale, &r);
+  std::string what = "STL " + path;
+  if (r.repaired()) what += " (repaired)";
+  if (report) *report = std::move(r);
+  return make_mesh_shape(std::move(s), what);
 }
 
 }  // namespace ibdem

@@ -5,18 +5,26 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/intersections.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -131,6 +139,30 @@ Point meeting_point(const K::Triangle_3& a, const K::Triangle_3& b) {
     if (const auto* v = boost::get<std::vector<Point>>(&*x); v && !v->empty()) return (*v)[0];
   }
   return CGAL::centroid(a);
+}
+
+// Sum over the faces of the signed tetrahedra with the origin: the enclosed
+// volume of a closed, outward surface (divergence theorem), defined for a
+// self-intersecting one too (overlaps count twice).
+double signed_volume(const Mesh& m) {
+  double v = 0;
+  for (auto f : m.faces()) {
+    const K::Triangle_3 t = triangle(m, f);
+    const auto a = t[0] - CGAL::ORIGIN, b = t[1] - CGAL::ORIGIN, c = t[2] - CGAL::ORIGIN;
+    v += CGAL::scalar_product(a, CGAL::cross_product(b, c)) / 6.0;
+  }
+  return v;
+}
+
+// The largest distance from a vertex of `now` to the surface `before`.
+double largest_move(const Mesh& before, const Mesh& now) {
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  Tree tree(faces(before).first, faces(before).second, before);
+  tree.accelerate_distance_queries();
+  double worst = 0;
+  for (auto v : now.vertices()) worst = std::max(worst, tree.squared_distance(now.point(v)));
+  return std::sqrt(worst);
 }
 
 // The soup after the exact merge, without triangles that repeat a vertex
@@ -265,24 +297,158 @@ SurfaceReport inspect_stl(const std::string& path, double scale, TriangleSurface
   if (r.duplicate_faces_dropped > walls)
     r.notes.push_back("dropped " + count(r.duplicate_faces_dropped - walls, "duplicate triangle", "duplicate triangles"));
 
-  // 5. Border edges: one border halfedge per edge of a hole.
+  // 5. Holes: each small border cycle (at most kSmallHole edges, spanning
+  // at most 1 % of the surface's area as a cone from its centre) is filled
+  // (triangulate_hole, no refinement); the volume the patch adds beyond the
+  // flat cone over its boundary measures how much the fill guessed.
+  constexpr std::size_t kSmallHole = 64;
+  const double volume_read = std::abs(signed_volume(mesh));
+  const double area_read = PMP::area(mesh);
+  double guessed = 0;
+  std::set<Mesh::Halfedge_index> seen;
+  std::vector<Mesh::Halfedge_index> holes;
+  for (auto h : mesh.halfedges())
+    if (mesh.is_border(h) && !seen.count(h)) {
+      std::size_t n = 0;
+      for (auto g : CGAL::halfedges_around_face(h, mesh)) seen.insert(g), ++n;
+      if (n <= kSmallHole) holes.push_back(h);
+    }
+  for (auto h : holes) {
+    K::Vector_3 c(0, 0, 0);
+    std::size_t n = 0;
+    for (auto g : CGAL::halfedges_around_face(h, mesh)) c = c + (mesh.point(mesh.target(g)) - CGAL::ORIGIN), ++n;
+    const Point centre = CGAL::ORIGIN + c / static_cast<double>(n);
+    double span = 0;
+    for (auto g : CGAL::halfedges_around_face(h, mesh))
+      span += std::sqrt(CGAL::squared_area(centre, mesh.point(mesh.source(g)), mesh.point(mesh.target(g))));
+    if (span > 0.01 * area_read) continue;  // not a small hole: reported below
+    std::vector<Mesh::Face_index> patch;
+    PMP::triangulate_hole(mesh, h, std::back_inserter(patch));
+    if (patch.empty()) continue;
+    double cone = 0;
+    for (auto f : patch) {
+      const K::Triangle_3 t = triangle(mesh, f);
+      cone += CGAL::scalar_product(t[0] - centre, CGAL::cross_product(t[1] - centre, t[2] - centre)) / 6.0;
+    }
+    guessed += std::abs(cone);
+    ++r.holes_filled;
+    if (r.repair_locations.size() < 10) r.repair_locations.push_back({{centre.x(), centre.y(), centre.z()}});
+  }
+
+  // Border edges left: one border halfedge per edge of a hole.
   Mesh::Halfedge_index border;
   for (auto h : mesh.halfedges())
     if (mesh.is_border(h) && r.border_edges++ == 0) border = h;
+  if (r.holes_filled > 0 && r.border_edges == 0) {
+    const double change = volume_read > 0 ? guessed / std::abs(signed_volume(mesh)) : 1.0;
+    r.repair_volume_change = std::max(r.repair_volume_change, change);
+    if (change > 1e-3)
+      r.problems.push_back("the surface is not closed, and filling its " + count(r.holes_filled, "hole", "holes") +
+                           " would guess " + std::to_string(100 * change) + " % of the volume (more than 0.1 %); one at " +
+                           at(Point(r.repair_locations[0][0], r.repair_locations[0][1], r.repair_locations[0][2])) +
+                           " m; close the surface in the CAD tool");
+  }
   if (r.border_edges > 0)
     r.problems.push_back("the surface is not closed: " + count(r.border_edges, "border edge", "border edges") +
                          ", one at " + at(mesh.point(mesh.source(border))) + ".." +
                          at(mesh.point(mesh.target(border))) + " m; an immersed body needs a closed surface");
 
-  // 6. Self-intersections.
+  // 6. Self-intersections: removed locally where CGAL can (smoothing or
+  // refilling the crossing region), kept only if the enclosed volume moves
+  // by at most 0.1 %.
   std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> crossing;
   PMP::self_intersections(mesh.faces(), mesh, std::back_inserter(crossing));
   r.self_intersections = crossing.size();
-  if (!crossing.empty())
+  if (!crossing.empty() && r.border_edges == 0) {
+    std::vector<Point> near;
+    for (std::size_t k = 0; k < crossing.size() && near.size() < 10; ++k) {
+      const Point p = meeting_point(triangle(mesh, crossing[k].first), triangle(mesh, crossing[k].second));
+      bool apart = true;
+      for (const Point& q : near) apart = apart && CGAL::squared_distance(p, q) > 1e-12;
+      if (apart) near.push_back(p);
+    }
+    // Separate shells that cross one another (a boss or a part left
+    // unmerged): their union, by corefinement. Crossings within one shell:
+    // CGAL's local removal.
+    std::vector<Mesh> parts;
+    PMP::split_connected_components(mesh, parts);
+    bool shells = parts.size() > 1;
+    for (auto& p : parts) {
+      shells = shells && !PMP::does_self_intersect(p);
+      if (shells) PMP::orient_to_bound_a_volume(p);
+    }
+    Mesh before, fixed;
+    double v0 = 0;
+    bool ok = false;
+    try {
+      if (shells) {
+        for (const auto& p : parts) {
+          CGAL::copy_face_graph(p, before);
+          v0 += std::abs(signed_volume(p));
+        }
+        fixed = parts[0];
+        ok = true;
+        for (std::size_t k = 1; k < parts.size() && ok; ++k) {
+          Mesh u, other = parts[k];
+          ok = PMP::corefine_and_compute_union(fixed, other, u);
+          fixed = std::move(u);
+        }
+      } else {
+        PMP::orient(mesh);
+        before = mesh;
+        v0 = std::abs(signed_volume(before));
+        fixed = mesh;
+        ok = PMP::experimental::remove_self_intersections(fixed, CGAL::parameters::preserve_genus(false));
+      }
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (ok) ok = !PMP::does_self_intersect(fixed) && CGAL::is_closed(fixed);
+    const double change = ok && v0 != 0 ? std::abs(std::abs(signed_volume(fixed)) - v0) / v0 : 1.0;
+    const std::string where = count(crossing.size(), "pair", "pairs") + " of triangles cross, one near " + at(near[0]) + " m";
+    if (!ok) {
+      r.problems.push_back("the surface intersects itself: " + where + "; " +
+                           (shells ? "the union of its " + std::to_string(parts.size()) + " shells failed"
+                                   : std::string("CGAL's local repair could not remove the crossings")) +
+                           "; an immersed body needs a surface that bounds its volume once, without overlapping parts");
+    } else if (change > 1e-3) {
+      r.problems.push_back("the surface intersects itself: " + where + "; " +
+                           (shells ? "the union of its " + std::to_string(parts.size()) + " shells" : std::string("removing the crossings")) +
+                           " would change the enclosed volume by " + std::to_string(100 * change) +
+                           " % (more than 0.1 %): repair it in the CAD tool");
+    } else {
+      fixed.collect_garbage();
+      r.repair_largest_move = std::max(r.repair_largest_move, largest_move(before, fixed));
+      r.repair_volume_change = std::max(r.repair_volume_change, change);
+      r.intersections_removed = true;
+      if (shells) r.shells_merged = parts.size();
+      for (const Point& p : near)
+        if (r.repair_locations.size() < 10) r.repair_locations.push_back({{p.x(), p.y(), p.z()}});
+      mesh = std::move(fixed);
+      crossing.clear();
+    }
+  } else if (!crossing.empty()) {
     r.problems.push_back(
         "the surface intersects itself: " + count(crossing.size(), "pair", "pairs") + " of triangles cross, one near " +
         at(meeting_point(triangle(mesh, crossing[0].first), triangle(mesh, crossing[0].second))) +
         " m; an immersed body needs a surface that bounds its volume once, without overlapping parts");
+  }
+  if (r.repaired()) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "repaired: ";
+    if (r.holes_filled) m << count(r.holes_filled, "hole", "holes") << " filled";
+    if (r.holes_filled && r.intersections_removed) m << ", ";
+    if (r.intersections_removed)
+      m << count(r.self_intersections, "crossing pair", "crossing pairs") << " of triangles removed"
+        << (r.shells_merged > 1 ? " (the union of " + std::to_string(r.shells_merged) + " crossing shells)" : std::string());
+    m << " near";
+    for (const auto& p : r.repair_locations)
+      m << " (" << p[0] / r.scale << ", " << p[1] / r.scale << ", " << p[2] / r.scale << ")";
+    m << " (file units); enclosed volume changed by " << 100 * r.repair_volume_change << " %, largest vertex move "
+      << r.repair_largest_move << " m";
+    r.notes.push_back(m.str());
+  }
 
   // 7. Components, and each oriented outward: nested shells bound a volume
   // together when the surface is valid; otherwise each component by itself.
@@ -344,6 +510,35 @@ TriangleSurface load_stl_surface(const std::string& path, double scale, SurfaceR
   if (!r.usable()) throw InputError(problems_message(r));
   if (report) *report = std::move(r);
   return s;
+}
+
+void write_stl(const std::string& path, const TriangleSurface& s, double scale, const std::string& header) {
+  std::ofstream o(path, std::ios::binary);
+  char h[80] = {};
+  std::snprintf(h, sizeof h, "%s", header.c_str());
+  o.write(h, 80);
+  const std::uint32_t n = static_cast<std::uint32_t>(s.triangles.size());
+  o.write(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : s.triangles) {
+    const Vec<3>& a = s.vertices[t[0]];
+    const Vec<3>& b = s.vertices[t[1]];
+    const Vec<3>& c = s.vertices[t[2]];
+    Vec<3> nrm = cross(b - a, c - a);
+    const double len = std::sqrt(dot(nrm, nrm));
+    if (len > 0) nrm = nrm * (1 / len);
+    float rec[12];
+    for (int k = 0; k < 3; ++k) {
+      rec[k] = static_cast<float>(nrm[k]);
+      rec[3 + k] = static_cast<float>(a[k] / scale);
+      rec[6 + k] = static_cast<float>(b[k] / scale);
+      rec[9 + k] = static_cast<float>(c[k] / scale);
+    }
+    o.write(reinterpret_cast<const char*>(rec), sizeof rec);
+    const std::uint16_t attr = 0;
+    o.write(reinterpret_cast<const char*>(&attr), 2);
+  }
+  o.close();
+  if (!o) throw RunError(path + ": cannot write the STL file" + os_reason());
 }
 
 }  // namespace ibdem

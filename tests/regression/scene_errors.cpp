@@ -346,4 +346,13 @@ TEST_CASE("bodies placed by scale and rotation; a surface in metres far larger t
   INFO(w.out);
   CHECK(w.out.find("read in metres, spans 10 m") != std::string::npos);
   CHECK(w.out.find("units = \"mm\"") != std::string::npos);
+  // A surface repaired at load is said so, with where and how much.
+  const std::string holed = std::string(IBDEM_TEST_DATA) + "/data/geometry/sphere_holed.stl";
+  // (r 10 mm scaled to 0.2 mm: inside the 2 mm domain)
+  const std::string rep =
+      write_scene("repaired", kBase + body + "surface = \"" + holed + "\"\nunits = \"mm\"\nscale = 0.02\n");
+  const CommandResult h = run_ibdem("check " + rep);
+  INFO(h.out);
+  CHECK(h.code == 0);
+  CHECK(h.out.find("warning: [[bodies]] \"b\" surface " + holed + ": repaired: 1 hole filled near") != std::string::npos);
 }

@@ -252,3 +252,67 @@ TEST_CASE("ibdem geometry: exit 0 for a usable surface, 2 with the message other
   CHECK(contains(units.out, "expected m or mm"));
   CHECK(run_ibdem("geometry").code == 2);
 }
+
+TEST_CASE("Small holes are filled and local self-intersections removed, with where and how much", "[stl]") {
+  // Two adjacent triangles missing from a 1280-triangle sphere (r 10 mm):
+  // a hole of four edges, filled by two triangles; the patch guesses a
+  // volume of the order of its sagitta times its area (~1e-7 of the sphere).
+  const SurfaceReport holed = inspect_stl(kData + "sphere_holed.stl", 1e-3);
+  INFO((holed.notes.empty() ? std::string() : holed.notes.back()));
+  CHECK(holed.usable());
+  CHECK(holed.holes_filled == 1);
+  CHECK(holed.border_edges == 0);
+  CHECK(holed.repair_volume_change < 1e-3);
+  REQUIRE(holed.repair_locations.size() == 1);
+  CHECK(std::hypot(holed.repair_locations[0][0], holed.repair_locations[0][1], holed.repair_locations[0][2]) ==
+        Approx(0.01).epsilon(0.01));  // on the sphere
+  CHECK(holed.triangles == 1280);
+  // A whole face missing is not a small hole (1/6 of the surface): refused as before.
+  CHECK(!inspect_stl(kData + "cube_open.stl", 1e-3).usable());
+
+  // A boss (r 0.8 mm) left unmerged on the sphere: 64 crossing pairs near
+  // (0, 0, 10) mm; CGAL's local repair takes them out and the volume moves
+  // by less than 0.1 %.
+  const SurfaceReport boss = inspect_stl(kData + "sphere_with_boss.stl", 1e-3);
+  INFO((boss.notes.empty() ? std::string() : boss.notes.back()));
+  for (const auto& p : boss.problems) UNSCOPED_INFO("problem: " << p);
+  CHECK(boss.self_intersections == 64);
+  CHECK(boss.usable());
+  CHECK(boss.intersections_removed);
+  CHECK(boss.repair_volume_change < 1e-3);
+  CHECK(boss.repair_largest_move > 0);
+  CHECK(boss.repair_largest_move < 1e-3);  // within the boss's size
+  REQUIRE_FALSE(boss.repair_locations.empty());
+  for (const auto& p : boss.repair_locations)
+    CHECK(std::hypot(p[0], p[1], p[2] - 0.01) < 1.2e-3);  // where the two shells cross
+  // Two cubes overlapping by an eighth of their volume: no local repair.
+  const SurfaceReport two = inspect_stl(kData + "two_boxes_overlapping.stl", 1e-3);
+  CHECK(!two.usable());
+  CHECK(!two.intersections_removed);
+}
+
+TEST_CASE("ibdem geometry --repair writes the surface the bodies use", "[stl][cli]") {
+  fs::create_directories("stl_import");
+  const std::string out = "stl_import/holed_repaired.stl";
+  fs::remove(out);
+  const CommandResult r = run_ibdem("geometry " + kData + "sphere_holed.stl --units mm --repair " + out);
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "note: repaired: 1 hole filled near ("));
+  CHECK(contains(r.out, "(file units)"));
+  CHECK(contains(r.out, "usable as an immersed body"));
+  REQUIRE(fs::exists(out));
+  // Read back: closed as written, nothing left to repair, the same size.
+  const SurfaceReport back = inspect_stl(out, 1e-3);
+  CHECK(back.usable());
+  CHECK_FALSE(back.repaired());
+  CHECK(back.triangles == 1280);
+  // 1e-5: the file holds float32 coordinates (relative rounding 6e-8 each).
+  CHECK(back.mass.volume == Approx(inspect_stl(kData + "sphere_holed.stl", 1e-3).mass.volume).epsilon(1e-5));
+  // A surface that cannot be repaired writes nothing.
+  const std::string none = "stl_import/two_boxes_repaired.stl";
+  fs::remove(none);
+  const CommandResult bad = run_ibdem("geometry " + kData + "two_boxes_overlapping.stl --units mm --repair " + none);
+  CHECK(bad.code == 2);
+  CHECK_FALSE(fs::exists(none));
+}

@@ -51,6 +51,7 @@ struct BodyExtent {
   double size = 0, surface_speed = 0;
   std::string description;  // the shape's describe()
   Vec<3> lower{}, upper{};  // the shape's box about its origin (m; +-1e30 where unbounded)
+  std::string repair;       // what the STL pipeline repaired ("" if nothing)
 };
 BodyExtent body_extent(const Scene& s, const BodySpec& b);
 void body_gas_limits(const Scene& s, double dem_dt, const BodySpec& b, const BodyExtent& e, std::vector<StepLimit>& out,

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "ibdem/geometry/solid_shape.hpp"
+#include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/geometry/triangle_surface.hpp"
 
 namespace ibdem {
@@ -32,6 +33,6 @@ std::unique_ptr<SolidShape> make_mesh_shape(const TriangleSurface& surface, cons
 
 // The solid of an STL file (load_stl_surface: throws InputError naming the
 // file and each problem); describe() gives "STL PATH, N triangles".
-std::unique_ptr<SolidShape> make_stl_shape(const std::string& path, double scale);
+std::unique_ptr<SolidShape> make_stl_shape(const std::string& path, double scale, SurfaceReport* report = nullptr);
 
 }  // namespace ibdem

@@ -37,7 +37,15 @@ struct SurfaceReport {
   std::size_t border_edges = 0;
   std::size_t non_manifold_edges = 0;         // edges of more than two triangles
   std::size_t non_manifold_vertices = 0;      // where the surface pinches to a point
-  std::size_t self_intersections = 0;         // pairs of crossing triangles
+  std::size_t self_intersections = 0;         // pairs of crossing triangles (as read)
+  // Repairs made (holes filled, self-intersections removed) and where.
+  std::size_t holes_filled = 0;
+  bool intersections_removed = false;
+  std::size_t shells_merged = 0;              // crossing shells replaced by their union (0: none)
+  std::vector<Vec<3>> repair_locations;       // m, up to 10
+  double repair_volume_change = 0;            // relative to the enclosed volume
+  double repair_largest_move = 0;             // m: farthest vertex of the repaired surface from the one read
+  bool repaired() const { return holes_filled > 0 || intersections_removed; }
   std::vector<std::string> notes;             // what the pipeline fixed, and what is worth knowing
   std::vector<std::string> problems;          // why the surface cannot bound a body; empty = usable
   bool usable() const { return problems.empty(); }
@@ -45,6 +53,12 @@ struct SurfaceReport {
 };
 
 // Reads, repairs and inspects PATH (coordinates times SCALE give metres).
+// Small holes (up to 64 border edges each) are filled and
+// self-intersections removed locally (CGAL Polygon_mesh_processing:
+// triangulate_hole, experimental::remove_self_intersections); a repair that
+// fails or changes the enclosed volume by more than 0.1 % is a problem,
+// one that succeeds a note with the count, where, the volume change and
+// the largest vertex move.
 // Geometric faults go into the report's problems; throws InputError, naming
 // the file, only if it cannot be read as STL (missing, empty, truncated,
 // malformed). If SURFACE is given it receives the repaired triangles.
@@ -54,6 +68,10 @@ SurfaceReport inspect_stl(const std::string& path, double scale, TriangleSurface
 // self-intersections; otherwise throws InputError with one line per problem,
 // "PATH: the surface is not closed: 12 border edges, one at (..)..(..) m; ...".
 TriangleSurface load_stl_surface(const std::string& path, double scale, SurfaceReport* report = nullptr);
+
+// Writes a surface as binary STL, coordinates divided by SCALE (the file's
+// units); throws RunError if it cannot.
+void write_stl(const std::string& path, const TriangleSurface& s, double scale, const std::string& header);
 
 // One line per problem, each "FILE: problem" (the InputError message).
 std::string problems_message(const SurfaceReport& r);
