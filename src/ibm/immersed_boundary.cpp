@@ -60,9 +60,11 @@ double ImmersedBoundary<D>::distance(const std::vector<RigidBody<D>>& bodies, co
       consider(x);
       continue;
     }
-    // A bounded body and its periodic images (the nearest of each axis).
-    const Vec<D> r = frame_.delta(x, body.center());
-    const Vec<D> y = body.center() + r;
+    // A bounded body and its periodic images (the nearest of each axis),
+    // about the centre of its box (a CAD file's origin may lie far from it).
+    const Vec<D> c = body.image_center();
+    const Vec<D> r = frame_.delta(x, c);
+    const Vec<D> y = c + r;
     if (near_box(y)) consider(y);
     for (int a = 0; a < D; ++a) {  // the image across the nearer periodic boundary
       if (!g_.periodic[a]) continue;
@@ -93,8 +95,9 @@ void ImmersedBoundary<D>::evaluate(const std::vector<RigidBody<D>>& bodies, cons
   alpha = solid_fraction(d, n3, d_cell_);  // Eqs. 25-27
   if (comp < 0) return;
   const RigidBody<D>& body = bodies[owner];
+  const Vec<D> c = body.shape().bounded() ? body.image_center() : body.center();  // images about it
   if (!body.rotates() || alpha >= 1.0 - 1e-12) {
-    uobj = body.point_velocity(body.center() + frame_.delta(x, body.center()))[comp];
+    uobj = body.point_velocity(c + frame_.delta(x, c))[comp];
     return;
   }
   // Eq. 17: the mean of v + w x r over the solid part of the face's
@@ -111,9 +114,9 @@ void ImmersedBoundary<D>::evaluate(const std::vector<RigidBody<D>>& bodies, cons
     const double hs = d_cell_ / S;
     const double w = std::clamp(0.5 - distance(bodies, y, nullptr, nullptr, which) / hs, 0.0, 1.0);
     wsum += w;
-    usum += w * body.point_velocity(body.center() + frame_.delta(y, body.center()))[comp];
+    usum += w * body.point_velocity(c + frame_.delta(y, c))[comp];
   }
-  uobj = wsum > 0 ? usum / wsum : body.point_velocity(body.center() + frame_.delta(x, body.center()))[comp];
+  uobj = wsum > 0 ? usum / wsum : body.point_velocity(c + frame_.delta(x, c))[comp];
 }
 
 template <int D>

@@ -26,6 +26,7 @@ template <int D>
 RigidBody<D>::RigidBody(std::string name, std::shared_ptr<const SolidShape> shape, BodyMotion motion, int material,
                         Vec<D> position, double depth)
     : name_(std::move(name)), shape_(std::move(shape)), motion_(motion), material_(material) {
+  if (shape_->bounded()) box_centre_ = (shape_->lower() + shape_->upper()) * 0.5;
   motion_.direction = unit_or_z(motion_.direction);
   motion_.axis = unit_or_z(motion_.axis);
   if (D == 2 && motion_.kind == BodyMotion::Kind::Rotating &&

@@ -3,8 +3,11 @@
 // each kind of bad file, through the library and through `ibdem geometry`.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "ibdem/geometry/distance_grid.hpp"
 #include "ibdem/geometry/mesh_shape.hpp"
@@ -315,4 +318,33 @@ TEST_CASE("ibdem geometry --repair writes the surface the bodies use", "[stl][cl
   const CommandResult bad = run_ibdem("geometry " + kData + "two_boxes_overlapping.stl --units mm --repair " + none);
   CHECK(bad.code == 2);
   CHECK_FALSE(fs::exists(none));
+}
+
+TEST_CASE("the shipped CAD scene checks and runs: a scaled, turned part that the beads land on", "[stl][scene]") {
+  const std::string scene = std::string(IBDEM_SOURCE_DIR) + "/scenes/cad_part_in_flow.toml";
+  const CommandResult c = run_ibdem("check " + scene);
+  INFO(c.out);
+  REQUIRE(c.code == 0);
+  CHECK(contains(c.out, "scaled by 2, turned -90 deg about (1, 0, 0)"));
+  fs::remove_all("stl_import/cad_run");
+  // 40 ms: the first beads reach the part (inserted 4 to 10 mm above it).
+  const CommandResult r =
+      run_ibdem("run " + scene + " --out stl_import/cad_run --quiet --threads 2 --end-time 0.04");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  // The part carries beads by then: a downward contact force on it.
+  std::ifstream in("stl_import/cad_run/probes/part.csv");
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  const auto cols = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    return v;
+  };
+  const auto h = cols(header), v = cols(last);
+  const auto at = std::find(h.begin(), h.end(), "force_contact_z") - h.begin();
+  REQUIRE(static_cast<std::size_t>(at) < v.size());
+  CHECK(std::stod(v[at]) < 0);
 }

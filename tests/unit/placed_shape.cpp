@@ -45,3 +45,26 @@ TEST_CASE("a turn about a skew axis keeps distances, and scale 1 at 0 degrees is
   const SolidShape* raw = box.get();
   CHECK(make_placed(std::move(box), 1.0, {{0, 0, 1}}, 0.0).get() == raw);
 }
+
+#include "ibdem/geometry/mesh_shape.hpp"
+#include "ibdem/ibm/periodic_images.hpp"
+
+TEST_CASE("periodic images are taken about a body's box centre, not the file's origin", "[unit][geometry][ibm]") {
+  // A 10 mm cube whose STL origin is its corner, in a domain periodic
+  // along x with period 15 mm. A point inside it 9 mm from the origin is
+  // more than half a period from the origin: the image about the origin
+  // (-6 mm) lay outside the cube and a particle there passed through it.
+  const auto cube = std::shared_ptr<const SolidShape>(
+      make_stl_shape(std::string(IBDEM_TEST_DATA) + "/data/geometry/cube_ascii.stl", 1e-3));
+  BodyMotion fixed;
+  RigidBody<3> body("cube", cube, fixed, 0, Vec<3>{{0.0, 0.0, 0.0}}, 1.0);
+  PeriodicFrame<3> frame;
+  frame.periodic = {true, false, false};
+  frame.lower = {{-0.0025, 0, 0}};
+  frame.length = {{0.015, 0.02, 0.02}};
+  const Vec<3> x{{0.009, 0.005, 0.005}};
+  CHECK(body.distance(frame.image_of(body, x), nullptr) == Approx(-0.001).margin(1e-12));
+  // And across the periodic boundary: 1 mm beyond the far face is 1 mm outside.
+  const Vec<3> beyond{{0.011 - 0.015, 0.005, 0.005}};
+  CHECK(body.distance(frame.image_of(body, beyond), nullptr) == Approx(0.001).margin(1e-12));
+}

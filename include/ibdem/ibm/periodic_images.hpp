@@ -27,10 +27,13 @@ struct PeriodicFrame {
       if (periodic[a]) r[a] -= length[a] * std::round(r[a] / length[a]);
     return r;
   }
-  // The point x as the body sees it: its minimum image about the body's
-  // centre (bounded bodies) or wrapped into the domain (containers).
+  // The point x as the body sees it: its minimum image about the centre of
+  // the body's box (bounded bodies; right for a body shorter than the
+  // period) or wrapped into the domain (containers).
   Vec<D> image_of(const RigidBody<D>& body, const Vec<D>& x) const {
-    return body.shape().bounded() ? body.center() + delta(x, body.center()) : wrap(x);
+    if (!body.shape().bounded()) return wrap(x);
+    const Vec<D> c = body.image_center();
+    return c + delta(x, c);
   }
 };
 

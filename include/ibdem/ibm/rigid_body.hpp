@@ -81,6 +81,15 @@ class RigidBody {
   void integrate(double dt, const Vec<D>& force, const Spin<D>& torque);
 
   Vec<D> center() const { return X_; }            // pivot in the world (centre of mass if free)
+  // World position of the centre of the surface's bounding box: the point
+  // periodic images are taken about (the pivot, a CAD file's origin, may
+  // lie far from the part).
+  Vec<D> image_center() const {
+    const Vec<3> w = to_world(box_centre_);
+    Vec<D> out;
+    for (int k = 0; k < D; ++k) out[k] = w[k];
+    return out;
+  }
   Vec<D> origin() const;                          // world position of the body-frame origin
   Vec<D> velocity() const { return v_; }
   Spin<D> angular_velocity() const { return w_; }
@@ -139,6 +148,7 @@ class RigidBody {
   BodyMotion motion_;
   int material_;
   Vec<3> c_{{0, 0, 0}};          // pivot, body frame
+  Vec<3> box_centre_{{0, 0, 0}};  // centre of the shape's bounding box, body frame (bounded shapes)
   Vec<D> X0_, X_, v_ = Vec<D>::zero();
   Spin<D> w_ = spin_zero<D>();
   std::array<double, 9> R_{1, 0, 0, 0, 1, 0, 0, 0, 1};
