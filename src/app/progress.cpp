@@ -33,16 +33,17 @@ void Progress::draw(double t, std::uint64_t steps, std::size_t particles, bool f
   const double done = t - t0_;  // simulated in this run (since a resume)
   const double eta = done > 0 ? wall * std::max(0.0, end_ - t) / done : NAN;
   const double rate = wall > 0 ? static_cast<double>(steps - steps0_) * particles / wall : 0;
+  const std::string health = health_ ? "  " + health_() : std::string();
   if (tty_) {
     const int width = 30, fill = static_cast<int>(frac * width);
     std::string bar(fill, '#');
     bar.resize(width, '.');
-    std::fprintf(out_, "\r[%s] %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s ", bar.c_str(),
-                100 * frac, t, end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
+    std::fprintf(out_, "\r[%s] %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s%s ", bar.c_str(),
+                 100 * frac, t, end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate, health.c_str());
     if (final) std::fputc('\n', out_);
   } else {
-    std::fprintf(out_, "progress: %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s\n", 100 * frac, t,
-                end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate);
+    std::fprintf(out_, "progress: %5.1f%%  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s%s\n", 100 * frac,
+                 t, end_, format_duration(wall).c_str(), format_duration(eta).c_str(), rate, health.c_str());
   }
   std::fflush(out_);
 }

@@ -159,6 +159,24 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   const auto loop0 = Clock::now();
   Progress progress(end_time, o.quiet);
   progress.start_at(static_cast<double>(rec.step0) * dt, rec.step0);
+  // Health on every progress line: energy, contacts and the largest overlap
+  // of the DEM; corrections and CFL of the last gas step.
+  progress.set_health([&sim] {
+    char b[160];
+    std::string h;
+    if (sim.has_particles()) {
+      const auto& dem = sim.dem();
+      std::snprintf(b, sizeof b, "KE %.3g J  contacts %zu  overlap %.3g", dem.kinetic_energy(), dem.active_contacts(),
+                    dem.max_overlap_ratio());
+      h += b;
+    }
+    if (const GasSolver<D>* gas = sim.gas()) {
+      std::snprintf(b, sizeof b, "%sSIMPLE %d  CFL %.2g", h.empty() ? "" : "  ", gas->last().iterations,
+                    gas->last().max_cfl);
+      h += b;
+    }
+    return h;
+  });
   rec.status = "completed";
   bool estimated = false;  // the estimate of the wall time, once after a short timed start
   std::uint64_t looked = rec.step0;

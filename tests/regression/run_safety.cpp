@@ -137,4 +137,13 @@ TEST_CASE("run prints a start-up header with every warning; absurd output interv
   CHECK(warn != std::string::npos);
   CHECK(warn < r.out.find("ibdem: completed"));
   CHECK(slurp(fs::path(dir) / "report.json").find("checkpoint_interval = 1e-07 s") != std::string::npos);
+  // The last progress line carries the health of the DEM and the gas.
+  const auto last = r.out.rfind("progress: 100.0%");
+  REQUIRE(last != std::string::npos);
+  const std::string line = r.out.substr(last, r.out.find('\n', last) - last);
+  CHECK(line.find("KE ") != std::string::npos);
+  CHECK(line.find("contacts ") != std::string::npos);
+  CHECK(line.find("overlap ") != std::string::npos);
+  CHECK(line.find("SIMPLE ") != std::string::npos);
+  CHECK(line.find("CFL ") != std::string::npos);
 }

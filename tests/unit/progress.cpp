@@ -71,6 +71,23 @@ TEST_CASE("no line before the interval has passed; the final one always") {
   CHECK(s.rfind("progress: 100.0%  t = 1 / 1 s", 0) == 0);
 }
 
+TEST_CASE("each line carries the run's health, asked for only when a line is drawn") {
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  ibdem::Progress p(1.0, true, f, 3600.0);
+  int asked = 0;
+  p.set_health([&] {
+    ++asked;
+    return std::string("KE 1.5e-06 J  contacts 12  overlap 0.004");
+  });
+  for (std::uint64_t s = 1; s <= 10; ++s) p.update(0.1 * s, 2048 * s, 10);
+  p.done(1.0, 20480, 10);
+  const std::string s = contents(f);
+  std::fclose(f);
+  CHECK(asked == 1);  // the final line only: no other was due
+  CHECK(s.find("particle-steps/s  KE 1.5e-06 J  contacts 12  overlap 0.004\n") != std::string::npos);
+}
+
 TEST_CASE("durations are h:mm:ss from an hour, mm:ss below, --:-- when unknown") {
   CHECK(ibdem::format_duration(59.4) == "00:59");
   CHECK(ibdem::format_duration(3725) == "1:02:05");

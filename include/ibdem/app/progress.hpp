@@ -29,6 +29,8 @@ class Progress {
     draw(t, steps, particles, false);
   }
   void done(double t, std::uint64_t steps, std::size_t particles) { draw(t, steps, particles, true); }
+  // The run's health, appended to each line (called only when one is drawn).
+  void set_health(std::function<std::string()> health) { health_ = std::move(health); }
 
  private:
   void draw(double t, std::uint64_t steps, std::size_t particles, bool final);
@@ -40,6 +42,7 @@ class Progress {
   double t0_ = 0;
   std::uint64_t steps0_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
+  std::function<std::string()> health_;
 };
 
 std::string format_duration(double seconds);
