@@ -75,17 +75,21 @@ std::vector<std::string> start_warnings(const Scene& s, Simulation<D>& sim) {
   return w;
 }
 
-// The steps, frames and checkpoints ahead, with the sizes of the first
-// frame and checkpoint written (estimated where none is yet).
-template <int D>
-RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& out, const std::string& dir, double dt,
-                 std::uint64_t step0, std::uint64_t n_steps) {
+// DEM steps to end_time; with gas, the nearest whole number of gas steps.
+std::uint64_t total_steps(double end_time, double dt, std::uint64_t sub) {
+  if (sub > 1) return std::max<std::uint64_t>(1, std::llround(end_time / (dt * sub))) * sub;
+  return static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
+}
+
+// The steps, frames and checkpoints from step0 to n_steps (`sub` DEM steps
+// per gas step), with sizes estimated from n particles and the gas cells.
+RunPlan plan_steps(const Scene& s, double dt, std::uint64_t sub, std::uint64_t step0, std::uint64_t n_steps, double n,
+                   double cells) {
   RunPlan p;
-  const std::uint64_t sub = std::max<std::uint64_t>(1, sim.dem_steps_per_gas_step());
-  if (sim.has_particles()) p.dem_dt = dt;
-  if (sim.gas()) p.gas_dt = dt * static_cast<double>(sub);
+  if (!s.species.empty()) p.dem_dt = dt;
+  if (s.gas) p.gas_dt = dt * static_cast<double>(sub);
   p.steps = n_steps - step0;
-  p.gas_steps = sim.gas() ? p.steps / sub : 0;
+  p.gas_steps = s.gas ? p.steps / sub : 0;
   p.start_time = static_cast<double>(step0) * dt;
   p.end_time = static_cast<double>(n_steps) * dt;
   const double span = p.end_time - p.start_time;
@@ -93,24 +97,30 @@ RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& 
   p.checkpoints = 1 + (s.output.checkpoint_interval > 0
                            ? static_cast<std::uint64_t>(std::floor(span / s.output.checkpoint_interval + 1e-9))
                            : 0);
-  std::error_code ec;
-  const fs::path frames = fs::path(dir) / "frames";
-  double fb = 0;
-  if (out.frames() > 0 && fs::is_directory(frames, ec))
-    for (const auto& e : fs::directory_iterator(frames, ec))
-      if (e.is_regular_file(ec)) fb += static_cast<double>(e.file_size(ec));
-  const double n = static_cast<double>(sim.particles().size());
-  const double cells = sim.gas() ? static_cast<double>(sim.gas()->grid().interior().size()) : 0.0;
-  p.frame_bytes = out.frames() > 0 ? fb / static_cast<double>(out.frames()) : 60 * n + 40 * cells;
-  const fs::path ck(out.checkpoint_path());
-  p.checkpoint_bytes = fs::exists(ck, ec) ? static_cast<double>(fs::file_size(ck, ec)) : 700 * n + 150 * cells;
+  p.frame_bytes = 60 * n + 40 * cells;
+  p.checkpoint_bytes = 700 * n + 150 * cells;
   return p;
 }
 
-// DEM steps to end_time; with gas, the nearest whole number of gas steps.
-std::uint64_t total_steps(double end_time, double dt, std::uint64_t sub) {
-  if (sub > 1) return std::max<std::uint64_t>(1, std::llround(end_time / (dt * sub))) * sub;
-  return static_cast<std::uint64_t>(std::ceil(end_time / dt - 1e-9));
+// A run's plan, with the sizes of the first frame and checkpoint written
+// where there are any.
+template <int D>
+RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& out, const std::string& dir, double dt,
+                 std::uint64_t step0, std::uint64_t n_steps) {
+  const std::uint64_t sub = std::max<std::uint64_t>(1, sim.dem_steps_per_gas_step());
+  const double cells = sim.gas() ? static_cast<double>(sim.gas()->grid().interior().size()) : 0.0;
+  RunPlan p = plan_steps(s, dt, sub, step0, n_steps, static_cast<double>(sim.particles().size()), cells);
+  std::error_code ec;
+  const fs::path frames = fs::path(dir) / "frames";
+  if (out.frames() > 0 && fs::is_directory(frames, ec)) {
+    double fb = 0;
+    for (const auto& e : fs::directory_iterator(frames, ec))
+      if (e.is_regular_file(ec)) fb += static_cast<double>(e.file_size(ec));
+    p.frame_bytes = fb / static_cast<double>(out.frames());
+  }
+  const fs::path ck(out.checkpoint_path());
+  if (fs::exists(ck, ec)) p.checkpoint_bytes = static_cast<double>(fs::file_size(ck, ec));
+  return p;
 }
 
 template <int D>
@@ -322,21 +332,11 @@ void check_dim(const Scene& s, std::ostream& out) {
         << std::setw(12) << l.used << " s  " << (l.violated() ? (l.hard ? "REFUSED" : "WARNING") : "ok") << "  ("
         << l.detail << ")\n";
   {  // the output schedule, as run would see it from t = 0
-    RunPlan p;
-    std::size_t n = 0;
+    double n = 0, cells = s.gas ? 1 : 0;
     for (const auto& sp : s.species) n += sp.count;
-    const int sub = s.gas ? gas_substeps(s, dt) : 1;
-    if (!s.species.empty()) p.dem_dt = dt;
-    if (s.gas) p.gas_dt = dt * sub;
-    p.end_time = s.end_time;
-    if (s.output.interval > 0) p.frames = static_cast<std::uint64_t>(std::floor(s.end_time / s.output.interval + 1e-9));
-    double cells = 1;
-    if (s.gas)
-      for (int k = 0; k < D; ++k) cells *= s.gas->cells[k];
-    else
-      cells = 0;
-    p.frame_bytes = 60.0 * n + 40 * cells;
-    p.checkpoint_bytes = 700.0 * n + 150 * cells;
+    for (int k = 0; k < D && s.gas; ++k) cells *= s.gas->cells[k];
+    const std::uint64_t sub = s.gas ? static_cast<std::uint64_t>(gas_substeps(s, dt)) : 1;
+    const RunPlan p = plan_steps(s, dt, sub, 0, total_steps(s.end_time, dt, sub), n, cells);
     for (auto& w : output_warnings(s, p)) warnings.push_back(std::move(w));
   }
   for (const auto& w : warnings) out << "warning: " << w << "\n";
@@ -346,9 +346,7 @@ void check_dim(const Scene& s, std::ostream& out) {
   std::mt19937_64 rng(s.seed);
   const auto frame = scene_frame<D>(s);
   const auto bodies = scene_bodies<D>(s);
-  refuse_filling_bodies<D>(s, bodies, frame);
   const auto p = scene_particles<D>(s, rng, bodies, frame);
-  refuse_static<D>(s, p.size());
   out << "set-up     " << p.size() << " particles placed (the run's own insertion); memory about "
       << format_bytes(memory_estimate(s, p.size())) << " of " << format_bytes(machine_memory()) << "\n";
 }

@@ -43,10 +43,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   if (resume) {
     load_particles(*resume, p);
   } else {
-    refuse_memory(s);
-    refuse_filling_bodies<D>(s, bodies_, frame_);
-    p = scene_particles<D>(s, rng_, bodies_, frame_);
-    refuse_static<D>(s, p.size());  // before any settling
+    p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
   }
   dt_ = resolve_time_step(s);
   if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
@@ -194,6 +191,8 @@ PeriodicFrame<D> scene_frame(const Scene& s) {
 template <int D>
 Particles<D> scene_particles(const Scene& s, std::mt19937_64& rng, const std::vector<RigidBody<D>>& bodies,
                              const PeriodicFrame<D>& frame) {
+  refuse_memory(s);
+  refuse_filling_bodies<D>(s, bodies, frame);
   Particles<D> p;
   InsideSolid<D> in_solid;
   if (!bodies.empty())
@@ -213,6 +212,7 @@ Particles<D> scene_particles(const Scene& s, std::mt19937_64& rng, const std::ve
                          "\" (centre " + std::to_string(gap) + " m from its surface, radius " +
                          std::to_string(p.radius[i]) + " m); move it out of the body");
     }
+  refuse_static<D>(s, p.size());
   return p;
 }
 

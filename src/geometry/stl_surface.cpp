@@ -302,7 +302,6 @@ SurfaceReport inspect_stl(const std::string& path, double scale, TriangleSurface
   // (triangulate_hole, no refinement); the volume the patch adds beyond the
   // flat cone over its boundary measures how much the fill guessed.
   constexpr std::size_t kSmallHole = 64;
-  const double volume_read = std::abs(signed_volume(mesh));
   const double area_read = PMP::area(mesh);
   double guessed = 0;
   std::set<Mesh::Halfedge_index> seen;
@@ -340,7 +339,8 @@ SurfaceReport inspect_stl(const std::string& path, double scale, TriangleSurface
   for (auto h : mesh.halfedges())
     if (mesh.is_border(h) && r.border_edges++ == 0) border = h;
   if (r.holes_filled > 0 && r.border_edges == 0) {
-    const double change = volume_read > 0 ? guessed / std::abs(signed_volume(mesh)) : 1.0;
+    const double volume = std::abs(signed_volume(mesh));
+    const double change = volume > 0 ? guessed / volume : 1.0;
     r.repair_volume_change = std::max(r.repair_volume_change, change);
     if (change > 1e-3)
       r.problems.push_back("the surface is not closed, and filling its " + count(r.holes_filled, "hole", "holes") +

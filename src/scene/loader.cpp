@@ -155,6 +155,16 @@ class Loader {
                        "] material = \"<material>\"");
   }
 
+  // The sub-table of face f ([gas.boundaries] or [domain.walls]), or null;
+  // refuses a face the domain does not have (2-D) or a periodic one.
+  const toml::table* face_table(TableReader& r, int f, const Scene& s) {
+    const toml::table* face = r.table(kFaces[f]);
+    if (!face) return nullptr;
+    if (f / 2 >= s.dimensions) r.fail(kFaces[f], "this face does not exist in a 2-D scene");
+    if (s.periodic[f / 2]) r.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no face here");
+    return face;
+  }
+
   // [domain.walls.<face>]: a material and an in-plane velocity per flat wall.
   void read_wall_faces(TableReader& r, Scene& s) {
     const toml::table* w = r.table("walls");
@@ -162,11 +172,8 @@ class Loader {
     toml::table ow;
     TableReader rw(*w, schema::table("domain.walls"), file_, "[domain.walls]", ow);
     for (int f = 0; f < 6; ++f) {
-      const toml::table* face = rw.table(kFaces[f]);
+      const toml::table* face = face_table(rw, f, s);
       if (!face) continue;
-      if (f / 2 >= s.dimensions) rw.fail(kFaces[f], "this face does not exist in a 2-D scene");
-      if (s.periodic[f / 2])
-        rw.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no walls");
       toml::table of;
       TableReader rf(*face, schema::table("domain.walls.*"), file_, std::string("[domain.walls.") + kFaces[f] + "]", of);
       if (auto m = rf.string_opt("material")) {
@@ -401,10 +408,8 @@ class Loader {
       toml::table ob;
       TableReader rb(*b, schema::table("gas.boundaries"), file_, "[gas.boundaries]", ob);
       for (int f = 0; f < 6; ++f) {
-        const toml::table* face = rb.table(kFaces[f]);
+        const toml::table* face = face_table(rb, f, s);
         if (!face) continue;
-        if (f / 2 >= s.dimensions) rb.fail(kFaces[f], "this face does not exist in a 2-D scene");
-        if (s.periodic[f / 2]) rb.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no boundary faces");
         std::string type = "wall";
         if (auto tn = face->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table of;

@@ -118,11 +118,12 @@ TEST_CASE("a write that fails ends the run with exit 1 naming the file, not a cr
 
 TEST_CASE("run prints a start-up header with every warning; absurd output intervals are warned about",
           "[regression][cli]") {
-  // check: 4 ms at 1e-7 s between frames is 40,000 frames.
+  // check: 4 ms at 1e-7 s between frames, counted as the run counts them:
+  // to its end at a whole number of gas steps, 80 x 5.01575e-5 s = 4.0126 ms.
   const auto c = run_ibdem("check " + kScene + " --set output.interval=1e-7");
   INFO(c.out);
   CHECK(c.code == 0);
-  CHECK(c.out.find("warning: [output] interval = 1e-07 s writes 40000 frames") != std::string::npos);
+  CHECK(c.out.find("warning: [output] interval = 1e-07 s writes 40126 frames") != std::string::npos);
   // run: a checkpoint every step, said before the first step, with the plan.
   const std::string dir = fresh_dir("run_safety", "header");
   const auto r = run_ibdem("run " + kScene + " --out " + dir +

@@ -138,7 +138,8 @@ std::vector<FlatWall> domain_walls(const Scene& s);
 
 // The set-up a run starts from, also tried by `ibdem check`: the periodic
 // frame, the bodies in their t = 0 poses, and the particles (inserted with
-// rng, kept out of the bodies). Throw InputError as a run would.
+// rng, kept out of the bodies; with the refusals of static_checks.hpp
+// before and after). Throw InputError as a run would.
 template <int D>
 PeriodicFrame<D> scene_frame(const Scene& s);
 template <int D>
