@@ -10,6 +10,7 @@ pkgs=(
   catch2 libtomlplusplus-dev
   libopenmpi-dev openmpi-bin libhypre-dev   # MPI and hypre: the gas's multigrid, domain decomposition
   python3   # tools/ (the analyses of docs/results.md) and their test
+  python3-h5py   # the test that docs/checkpoints.md's h5py example reads a checkpoint
 )
 # Optional: LIGGGHTS for the side-by-side benchmark, ffmpeg for MP4 movies.
 optional=(liggghts ffmpeg)

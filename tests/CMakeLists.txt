@@ -27,6 +27,7 @@ function(ibdem_test name)
 endfunction()
 
 ibdem_test(unit_contact_law SOURCES unit/contact_law.cpp)
+ibdem_test(unit_resolved_text SOURCES unit/resolved_text.cpp)
 ibdem_test(unit_neighbor_list SOURCES unit/neighbor_list.cpp)
 ibdem_test(unit_contact_sums SOURCES unit/contact_sums.cpp)
 ibdem_test(unit_drag_laws SOURCES unit/drag_laws.cpp)
@@ -101,6 +102,21 @@ add_test(NAME tools_segregation_analysis
                  $<TARGET_FILE:ibdem> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOUT 300)
+# docs/checkpoints.md's h5py example on a fresh checkpoint: with Debian's
+# python3-h5py (install-deps.sh), which another Python on PATH may lack.
+find_program(IBDEM_H5PY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(IBDEM_H5PY_PYTHON)
+  execute_process(COMMAND ${IBDEM_H5PY_PYTHON} -c "import h5py" RESULT_VARIABLE _h5py_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(IBDEM_H5PY_PYTHON AND NOT _h5py_missing)
+  add_test(NAME tools_checkpoint_h5py
+           COMMAND ${IBDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/checkpoint_h5py_test.py
+                   $<TARGET_FILE:ibdem> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools_checkpoint_h5py PROPERTIES LABELS default TIMEOUT 300)
+else()
+  message(WARNING "python3-h5py not found for /usr/bin/python3: test tools_checkpoint_h5py left out "
+                  "(scripts/install-deps.sh installs it)")
+endif()
 ibdem_test(regression_gas_only SOURCES regression/gas_only.cpp TIMEOUT 900)
 add_dependencies(regression_gas_only ibdem)
 ibdem_test(verification_cylinder_solvers SOURCES verification/cylinder_solvers.cpp LIBS ibdem_geometry TIMEOUT 900)

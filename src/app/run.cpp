@@ -24,6 +24,7 @@
 #include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/io/json.hpp"
 #include "ibdem/io/vtk_output.hpp"
+#include "ibdem/scene/resolved_text.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -39,10 +40,12 @@ using Clock = std::chrono::steady_clock;
 int thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
 
 // A checkpoint continues only the scene that wrote it (end_time may change).
+// Floats compare by value: a checkpoint of a build that wrote them with 17
+// digits continues under one that writes them shortest.
 void check_same_scene(const Scene& s, const StateReader& r) {
   auto lines = [](const std::string& text) {
     std::vector<std::string> out;
-    std::istringstream in(text);
+    std::istringstream in(with_shortest_floats(text));
     std::string l;
     while (std::getline(in, l))
       if (l.rfind("#", 0) != 0 && l.rfind("end_time", 0) != 0) out.push_back(l);
@@ -120,6 +123,34 @@ RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& 
   }
   const fs::path ck(out.checkpoint_path());
   if (fs::exists(ck, ec)) p.checkpoint_bytes = static_cast<double>(fs::file_size(ck, ec));
+  // Probe files: what is written (the header, the row at the start) and
+  // one row per interval to come (per step without one), each as long as
+  // the last row written or 16 characters per column (12 digits with an
+  // exponent), whichever is longer: the row at t = 0 is mostly zeros. A
+  // histogram's one table at the end is left out (a few kB).
+  const double calls = static_cast<double>(p.gas_steps > 0 ? p.gas_steps : p.steps);
+  for (const auto& probe : out.probes()) {
+    const fs::path file = fs::path(dir) / "probes" / (probe->spec().name + ".csv");
+    std::ifstream csv(file, std::ios::binary);
+    std::string line;
+    if (!std::getline(csv, line)) continue;
+    const double full_row = 16.0 * (1.0 + static_cast<double>(std::count(line.begin(), line.end(), ',')));
+    double row = full_row;
+    const auto size = static_cast<std::streamoff>(fs::file_size(file, ec));
+    const auto body = static_cast<std::streamoff>(line.size() + 1);
+    if (size > body) {  // the last row, read from the file's end (a resumed run's file may be large)
+      csv.clear();
+      csv.seekg(std::max(body, size - 4096));
+      std::string tail((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+      if (!tail.empty() && tail.back() == '\n') tail.pop_back();
+      const auto cut = tail.rfind('\n');
+      row = std::max(full_row, static_cast<double>(tail.size() - (cut == std::string::npos ? 0 : cut + 1) + 1));
+    }
+    const double iv = probe->spec().interval;
+    const double rows = iv > 0 ? std::floor((p.end_time - p.start_time) / iv + 1e-9) : calls;
+    ++p.probe_files;
+    p.probe_bytes += static_cast<double>(fs::file_size(file, ec)) + rows * row;
+  }
   return p;
 }
 
@@ -162,6 +193,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   rec.setup_wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   rec.step = rec.step0 = sim.steps();
   {
+    out.flush();  // the probe files as they stand, for the plan's estimate of their size
     const RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
     for (auto& w : output_warnings(s, plan)) rec.warnings.push_back(std::move(w));
     print_run_header(std::cout, s, res.out_dir, plan, rec.warnings);

@@ -45,6 +45,12 @@ std::vector<std::string> output_warnings(const Scene& s, const RunPlan& p) {
       << format_bytes(p.checkpoint_bytes) << ": the run will spend its time writing them";
     w.push_back(m.str());
   }
+  if (p.probe_bytes > 1e9) {
+    std::ostringstream m;
+    m << "the " << p.probe_files << " probe files will take about " << format_bytes(p.probe_bytes)
+      << ": give the probes an interval (a probe without one writes a row every step)";
+    w.push_back(m.str());
+  }
   return w;
 }
 
@@ -58,7 +64,9 @@ void print_run_header(std::ostream& o, const Scene& s, const std::string& out_di
   o << "  frames: " << p.frames << " due";
   if (p.frames > 0) o << " (about " << format_bytes(p.frame_bytes) << " each, " << format_bytes(p.frames * p.frame_bytes) << ")";
   o << "; checkpoints: " << p.checkpoints << " due, each replacing the last (about " << format_bytes(p.checkpoint_bytes)
-    << ")\n";
+    << ")";
+  if (p.probe_files > 0) o << "; probes: " << p.probe_files << " files, about " << format_bytes(p.probe_bytes);
+  o << "\n";
   for (const auto& w : warnings) o << "warning: " << w << "\n";
   o << std::flush;
 }

@@ -131,8 +131,7 @@ void RunOutputs<D>::checkpoint(double t) {
   w.integer("run/dimensions", D);
   sim_.save_state(w);
   save_state(w);
-  for (auto& p : probes_) p->flush();
-  if (gas_log_.is_open()) gas_log_.flush();
+  flush();
   w.commit();
   ckpt_time_ = t;
   ++tm_.checkpoint_count;
@@ -142,10 +141,13 @@ void RunOutputs<D>::checkpoint(double t) {
 template <int D>
 void RunOutputs<D>::finish(double t) {
   const ProbeInput<D> in = probe_input();
-  for (auto& p : probes_) {
-    p->finish(t, in);
-    p->flush();
-  }
+  for (auto& p : probes_) p->finish(t, in);
+  flush();
+}
+
+template <int D>
+void RunOutputs<D>::flush() {
+  for (auto& p : probes_) p->flush();
   if (gas_log_.is_open()) gas_log_.flush();
 }
 

@@ -1,6 +1,7 @@
 // The gas's part of a checkpoint (gas_solver.hpp save_state/load_state):
 // every field that carries from one step to the next, in storage order with
-// the ghosts, and the pressure solver's warm start.
+// the ghosts (written with its grid shape), and the pressure solver's warm
+// start.
 #include <string>
 
 #include "gas_internal.hpp"
@@ -27,12 +28,29 @@ void GasSolver<D>::for_each_state_field(Self& g, F&& f) {
 
 template <int D>
 void GasSolver<D>::save_state(StateWriter& w) const {
-  for_each_state_field(*this, [&](const std::string& name, const std::vector<double>& f, bool) { w.array(name, f); });
+  // Grid shapes for readers of the file: every field on the ghosted index
+  // space (grid.hpp), the warm start on the interior cells only.
+  StateWriter::GridShape full, inner;
+  for (int a = 0; a < D; ++a) {
+    full.dims.push_back(static_cast<std::size_t>(g_.m[a]));
+    inner.dims.push_back(static_cast<std::size_t>(g_.n[a]));
+  }
+  full.ghost = GasGrid<D>::kGhost;
+  inner.location = "cell centres";
+  for_each_state_field(*this, [&](const std::string& name, const std::vector<double>& f, bool) {
+    StateWriter::GridShape s = full;
+    const auto faces = name.find("/faces_");
+    s.location = faces == std::string::npos
+                     ? "cell centres"
+                     : std::string(1, name[faces + 7]) + " faces (index i: the face on the lower side of cell i)";
+    if (f.empty()) s = {{0}, 0, s.location};  // a body field of a scene without bodies
+    w.grid(name, f, s);
+  });
   w.scalar("gas/drive_gradient", drive_dpdx_);
   w.integer("gas/steps", static_cast<std::int64_t>(steps_));
   w.array("gas/last_step", std::vector<double>{static_cast<double>(stats_.iterations), stats_.residual,
                                                static_cast<double>(stats_.linear_iterations), stats_.max_cfl});
-  w.array("gas/linear_warm_start", pwarm_);
+  w.grid("gas/linear_warm_start", pwarm_, inner);
 }
 
 template <int D>

@@ -15,7 +15,8 @@ namespace ibdem {
 
 namespace {
 
-constexpr const char* kFormat = "ibdem checkpoint 2";  // 2: ibdem 0.5 (output/, dem/contacts/)
+constexpr const char* kFormat = "ibdem checkpoint 3";  // 3: natural shapes, attributes, HDF5 strings
+constexpr const char* kFormat2 = "ibdem checkpoint 2";  // ibdem 0.5's first layout: still read
 
 // FNV-1a, 64 bit.
 struct Hash {
@@ -60,43 +61,110 @@ void quiet_hdf5() {
 
 }  // namespace
 
+// A fixed-length UTF-8 string type of n bytes (HDF5 allows no empty one).
+hid_t string_type(std::size_t n) {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, std::max<std::size_t>(n, 1));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
 struct CheckpointWriter::File {
   std::string path, tmp;
   hid_t id = -1, lcpl = -1;
   bool committed = false;
-  std::map<std::string, std::pair<std::string, std::uint64_t>> index;  // name -> ("kind rows width", hash)
+  std::map<std::string, std::pair<std::string, std::uint64_t>> index;  // name -> ("kind where width count", hash)
 
   void check(herr_t r, const std::string& what) const {
     if (r < 0) throw RunError(tmp + ": HDF5 could not " + what + os_reason());
   }
-  void dataset(const std::string& name, hid_t type, const void* data, std::size_t rows, std::size_t width,
-               std::size_t elem_bytes, char kind) {
+  void note(const std::string& name, char kind, char where, std::size_t width, std::size_t count, const void* data,
+            std::size_t bytes) {
+    std::ostringstream line;
+    line << kind << " " << where << " " << width << " " << count;
+    index[name] = {line.str(), entry_hash(name, kind, count, width, data, bytes)};
+  }
+  void fresh(const std::string& name) const {
     if (index.count(name)) throw RunError(tmp + ": checkpoint entry " + name + " written twice");
-    hsize_t dims[2] = {rows, width};
-    const hid_t space = H5Screate_simple(2, dims, nullptr);
+  }
+  // A dataset of `dims` (slowest first; none: a single value) and its attributes.
+  void dataset(const std::string& name, hid_t type, const void* data, const std::vector<hsize_t>& dims,
+               std::size_t width, std::size_t elem_bytes, char kind, const StateWriter::GridShape* grid = nullptr,
+               std::size_t count_override = SIZE_MAX) {
+    fresh(name);
+    std::size_t count = 1;
+    for (hsize_t d : dims) count *= d;
+    const hid_t space = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(int(dims.size()), dims.data(), nullptr);
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    if (rows * width > 4096) {  // large arrays: chunked, shuffled, deflated
-      hsize_t chunk[2] = {std::min<hsize_t>(rows, std::max<hsize_t>(1, 65536 / width)), width};
-      H5Pset_chunk(dcpl, 2, chunk);
+    if (!dims.empty() && count > 4096) {  // large arrays: chunked (about 64k values), shuffled, deflated
+      std::vector<hsize_t> chunk = dims;
+      hsize_t rest = 1;
+      for (std::size_t k = 1; k < dims.size(); ++k) rest *= dims[k];
+      chunk[0] = std::min<hsize_t>(dims[0], std::max<hsize_t>(1, 65536 / std::max<hsize_t>(rest, 1)));
+      H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
       H5Pset_shuffle(dcpl);
       H5Pset_deflate(dcpl, 1);
     }
     const hid_t ds = H5Dcreate2(id, name.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT);
     herr_t r = ds < 0 ? -1 : 0;
-    if (ds >= 0 && rows * width > 0) r = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    if (ds >= 0 && count > 0) r = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    if (ds >= 0 && r >= 0 && grid) r = grid_attributes(ds, *grid);
     if (ds >= 0) H5Dclose(ds);
     H5Pclose(dcpl);
     H5Sclose(space);
     check(r, "write " + name);
-    std::ostringstream shape;
-    shape << kind << " " << rows << " " << width;
-    index[name] = {shape.str(), entry_hash(name, kind, rows, width, data, rows * width * elem_bytes)};
+    if (count_override != SIZE_MAX) count = count_override;
+    note(name, kind, 'D', width, count, data, count * elem_bytes);
+  }
+  // ghost_layers, interior_cells (slowest axis first, as the dataset), axes, location.
+  herr_t grid_attributes(hid_t ds, const StateWriter::GridShape& g) const {
+    std::vector<std::int64_t> inner;
+    for (std::size_t k = g.dims.size(); k-- > 0;)
+      inner.push_back(static_cast<std::int64_t>(g.dims[k]) - 2 * g.ghost);
+    const std::string axes = g.dims.size() == 3 ? "z y x" : g.dims.size() == 2 ? "y x" : "x";
+    herr_t r = attribute(ds, "ghost_layers", H5T_NATIVE_INT64, std::vector<std::int64_t>{g.ghost}.data(), 1);
+    if (r >= 0) r = attribute(ds, "interior_cells", H5T_NATIVE_INT64, inner.data(), inner.size());
+    if (r >= 0) r = text_attribute(ds, "axes", axes);
+    if (r >= 0) r = text_attribute(ds, "location", g.location);
+    return r;
+  }
+  static herr_t attribute(hid_t obj, const std::string& name, hid_t type, const void* data, std::size_t n) {
+    const hsize_t dims[1] = {n};
+    const hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, dims, nullptr);
+    const hid_t at = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t r = at < 0 ? -1 : H5Awrite(at, type, data);
+    if (at >= 0) H5Aclose(at);
+    H5Sclose(space);
+    return r;
+  }
+  static herr_t text_attribute(hid_t obj, const std::string& name, const std::string& s) {
+    const hid_t t = string_type(s.size());
+    std::string padded = s;
+    padded.resize(std::max<std::size_t>(s.size(), 1), '\0');
+    const herr_t r = attribute(obj, name, t, padded.data(), 1);
+    H5Tclose(t);
+    return r;
+  }
+  // A single value: an attribute of its group ("run/time": attribute time of run).
+  void single(const std::string& name, hid_t type, const void* data, std::size_t bytes, char kind) {
+    fresh(name);
+    const auto cut = name.rfind('/');
+    const std::string group = cut == std::string::npos ? "/" : name.substr(0, cut);
+    const std::string leaf = cut == std::string::npos ? name : name.substr(cut + 1);
+    hid_t g = H5Lexists(id, group.c_str(), H5P_DEFAULT) > 0 || group == "/"
+                  ? H5Gopen2(id, group.c_str(), H5P_DEFAULT)
+                  : H5Gcreate2(id, group.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t r = g < 0 ? -1 : attribute(g, leaf, type, data, 1);
+    if (g >= 0) H5Gclose(g);
+    check(r, "write " + name);
+    note(name, kind, 'A', 1, 1, data, bytes);
   }
   void text(const std::string& name, const std::string& s) {
-    // Stored as a one-dimensional byte array (rows = bytes) with the text type.
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, 1);
-    dataset(name, type, s.data(), s.size(), 1, 1, 't');
+    const hid_t type = string_type(s.size());
+    std::string padded = s;
+    padded.resize(std::max<std::size_t>(s.size(), 1), '\0');
+    dataset(name, type, padded.data(), {}, 1, 1, 't', nullptr, s.size());
     H5Tclose(type);
   }
 };
@@ -120,15 +188,41 @@ CheckpointWriter::~CheckpointWriter() {
   }
 }
 
+namespace {
+std::vector<hsize_t> rows_by(std::size_t size, std::size_t width) {
+  const std::size_t rows = width ? size / width : 0;
+  return width > 1 ? std::vector<hsize_t>{rows, width} : std::vector<hsize_t>{rows};
+}
+}  // namespace
+
 void CheckpointWriter::write(const std::string& name, const std::vector<double>& v, std::size_t width) {
-  f_->dataset(name, H5T_NATIVE_DOUBLE, v.data(), width ? v.size() / width : 0, width, sizeof(double), 'd');
+  f_->dataset(name, H5T_NATIVE_DOUBLE, v.data(), rows_by(v.size(), width), width, sizeof(double), 'd');
 }
 
 void CheckpointWriter::write(const std::string& name, const std::vector<std::int64_t>& v, std::size_t width) {
-  f_->dataset(name, H5T_NATIVE_INT64, v.data(), width ? v.size() / width : 0, width, sizeof(std::int64_t), 'i');
+  f_->dataset(name, H5T_NATIVE_INT64, v.data(), rows_by(v.size(), width), width, sizeof(std::int64_t), 'i');
 }
 
 void CheckpointWriter::write_text(const std::string& name, const std::string& text) { f_->text(name, text); }
+
+void CheckpointWriter::scalar(const std::string& name, double x) {
+  f_->single(name, H5T_NATIVE_DOUBLE, &x, sizeof x, 'd');
+}
+
+void CheckpointWriter::integer(const std::string& name, std::int64_t x) {
+  f_->single(name, H5T_NATIVE_INT64, &x, sizeof x, 'i');
+}
+
+void CheckpointWriter::grid(const std::string& name, const std::vector<double>& v, const GridShape& shape) {
+  std::vector<hsize_t> dims;  // slowest axis first, as C and numpy index
+  std::size_t n = 1;
+  for (std::size_t k = shape.dims.size(); k-- > 0;) {
+    dims.push_back(shape.dims[k]);
+    n *= shape.dims[k];
+  }
+  if (n != v.size()) throw RunError(f_->tmp + ": " + name + " does not fill its grid");
+  f_->dataset(name, H5T_NATIVE_DOUBLE, v.data(), dims, 1, sizeof(double), 'd', &shape);
+}
 
 void CheckpointWriter::commit() {
   Hash all;
@@ -138,9 +232,13 @@ void CheckpointWriter::commit() {
     all.add(e.second);
   }
   const std::string index = idx.str();
-  f_->text("_format", kFormat);
-  f_->text("_index", index);
-  f_->text("_checksum", hex(all.h));
+  const hid_t root = H5Gopen2(f_->id, "/", H5P_DEFAULT);
+  herr_t r = root < 0 ? -1 : 0;
+  for (const auto& [key, value] : {std::pair<const char*, std::string>{"_format", kFormat}, {"_index", index},
+                                   {"_checksum", hex(all.h)}})
+    if (r >= 0) r = File::text_attribute(root, key, value);
+  if (root >= 0) H5Gclose(root);
+  f_->check(r, "write the index");
   if (H5Fflush(f_->id, H5F_SCOPE_GLOBAL) < 0 || H5Fclose(f_->id) < 0) {
     f_->id = -1;
     throw RunError(f_->tmp + ": HDF5 could not close the checkpoint file" + os_reason());
@@ -154,6 +252,28 @@ void CheckpointWriter::commit() {
 
 // ---- reading -----------------------------------------------------------------
 
+namespace {
+
+// A string attribute of obj, or false.
+bool read_text_attribute(hid_t obj, const char* name, std::string& out) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  const hid_t at = H5Aopen(obj, name, H5P_DEFAULT);
+  if (at < 0) return false;
+  const hid_t ft = H5Aget_type(at);
+  const std::size_t n = H5Tget_class(ft) == H5T_STRING ? H5Tget_size(ft) : 0;
+  H5Tclose(ft);
+  std::vector<char> b(n);
+  const hid_t mt = string_type(n);
+  const bool ok = n > 0 && H5Aread(at, mt, b.data()) >= 0;
+  H5Tclose(mt);
+  H5Aclose(at);
+  if (!ok) return false;
+  out.assign(b.begin(), std::find(b.begin(), b.end(), '\0'));
+  return true;
+}
+
+}  // namespace
+
 CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
   quiet_hdf5();
   if (!std::filesystem::exists(path_))
@@ -163,9 +283,11 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     throw InputError(path_ + ": not a readable HDF5 file (truncated or corrupt); no state can be resumed from it");
   const hid_t file = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw InputError(path_ + ": HDF5 cannot open it (truncated or corrupt); no state can be resumed from it");
-  // Reads one dataset whole: rows x width elements of `type`.
-  auto load = [&](const std::string& name, hid_t type, std::size_t elem, std::size_t& rows, std::size_t& width,
-                  std::vector<char>& bytes) {
+  // Format 2 (and 1): rows x width datasets only, text as byte arrays.
+  const hid_t byte_text = H5Tcopy(H5T_C_S1);
+  H5Tset_size(byte_text, 1);
+  auto load2 = [&](const std::string& name, hid_t type, std::size_t elem, std::size_t& rows, std::size_t& width,
+                   std::vector<char>& bytes) {
     const hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
     if (ds < 0) return false;
     const hid_t space = H5Dget_space(ds);
@@ -175,62 +297,121 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     rows = dims[0];
     width = nd == 2 ? dims[1] : 1;
     bytes.assign(rows * width * elem, 0);
-    const herr_t r = rows * width > 0 ? H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) : 0;
+    const herr_t r = nd == 2 && rows * width > 0 ? H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) : 0;
     H5Dclose(ds);
     return nd == 2 && r >= 0;
   };
-  const hid_t text_type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(text_type, 1);
-  auto text = [&](const std::string& name, std::string& out) {
+  // Format 3: a dataset of `count` values (text: `count` bytes of a string), or an attribute.
+  auto load3 = [&](const std::string& name, char kind, char where, std::size_t count, std::vector<char>& bytes) {
+    const hid_t num = kind == 'd' ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
+    if (where == 'A') {
+      const auto cut = name.rfind('/');
+      const std::string group = cut == std::string::npos ? "/" : name.substr(0, cut);
+      const std::string leaf = cut == std::string::npos ? name : name.substr(cut + 1);
+      if (kind == 't' || count != 1 || H5Aexists_by_name(file, group.c_str(), leaf.c_str(), H5P_DEFAULT) <= 0)
+        return false;
+      const hid_t at = H5Aopen_by_name(file, group.c_str(), leaf.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+      if (at < 0) return false;
+      const hid_t space = H5Aget_space(at);
+      const bool one = H5Sget_simple_extent_npoints(space) == 1;
+      H5Sclose(space);
+      bytes.assign(8, 0);
+      const bool ok = one && H5Aread(at, num, bytes.data()) >= 0;
+      H5Aclose(at);
+      return ok;
+    }
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return false;
+    const hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    if (ds < 0) return false;
+    const hid_t space = H5Dget_space(ds);
+    const auto points = static_cast<std::size_t>(std::max<hssize_t>(H5Sget_simple_extent_npoints(space), 0));
+    H5Sclose(space);
+    bool ok = false;
+    if (kind == 't') {
+      const hid_t ft = H5Dget_type(ds);
+      const std::size_t size = H5Tget_class(ft) == H5T_STRING ? H5Tget_size(ft) : 0;
+      H5Tclose(ft);
+      if (points == 1 && size >= std::max<std::size_t>(count, 1)) {
+        const hid_t mt = string_type(size);
+        bytes.assign(size, 0);
+        ok = H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) >= 0;
+        bytes.resize(count);
+        H5Tclose(mt);
+      }
+    } else if (points == count) {
+      bytes.assign(count * 8, 0);
+      ok = count == 0 || H5Dread(ds, num, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) >= 0;
+    }
+    H5Dclose(ds);
+    return ok;
+  };
+  auto text2 = [&](const std::string& name, std::string& out) {
     std::size_t rows = 0, width = 0;
     std::vector<char> b;
-    if (!load(name, text_type, 1, rows, width, b)) return false;
+    if (!load2(name, byte_text, 1, rows, width, b)) return false;
     out.assign(b.begin(), b.end());
     return true;
   };
-  std::string format, index, checksum;
-  bool ok = text("_format", format) && format == kFormat;
-  std::string why = ok ? "" : "not an ibdem checkpoint of this version (format \"" + format + "\", expected \"" +
-                                  kFormat + "\")";
-  if (ok && !(text("_index", index) && text("_checksum", checksum))) {
+  std::string index, checksum;
+  const hid_t root = H5Gopen2(file, "/", H5P_DEFAULT);
+  const bool v3 = read_text_attribute(root, "_format", format_);
+  if (!v3) text2("_format", format_);
+  bool ok = format_ == kFormat || format_ == kFormat2;
+  std::string why = ok ? "" : "not an ibdem checkpoint this version reads (format \"" + format_ + "\", expected \"" +
+                                  kFormat + "\" or \"" + kFormat2 + "\")";
+  if (ok && !(v3 ? read_text_attribute(root, "_index", index) && read_text_attribute(root, "_checksum", checksum)
+                 : text2("_index", index) && text2("_checksum", checksum))) {
     ok = false;
     why = "incomplete (no index or checksum)";
   }
+  H5Gclose(root);
   Hash all;
   std::istringstream in(index);
   std::string line;
   while (ok && std::getline(in, line)) {
     std::istringstream ls(line);
-    char kind = 0;
-    std::size_t rows = 0, width = 0;
+    char kind = 0, where = 'D';
+    std::size_t width = 0, count = 0, rows = 0;
     std::string name;
-    ls >> kind >> rows >> width >> name;
+    if (v3)
+      ls >> kind >> where >> width >> count >> name;
+    else
+      ls >> kind >> rows >> width >> name;
     Entry e;
     e.kind = kind;
     std::vector<char> b;
-    std::size_t r = 0, w = 0;
-    const bool read = kind == 'd'   ? load(name, H5T_NATIVE_DOUBLE, 8, r, w, b)
-                      : kind == 'i' ? load(name, H5T_NATIVE_INT64, 8, r, w, b)
-                                    : load(name, text_type, 1, r, w, b);
-    if (!read || r != rows || w != width) {
+    bool read = false;
+    if (v3) {
+      read = (kind == 'd' || kind == 'i' || kind == 't') && load3(name, kind, where, count, b);
+    } else {
+      std::size_t r = 0, w = 0;
+      read = (kind == 'd'   ? load2(name, H5T_NATIVE_DOUBLE, 8, r, w, b)
+              : kind == 'i' ? load2(name, H5T_NATIVE_INT64, 8, r, w, b)
+                            : load2(name, byte_text, 1, r, w, b)) &&
+             r == rows && w == width;
+      count = rows * width;
+    }
+    if (!read || (kind != 't' && width == 0)) {
       ok = false;
       why = "entry " + name + " is missing or unreadable (truncated or corrupt file)";
       break;
     }
-    all.add(entry_hash(name, kind, rows, width, b.data(), b.size()));
+    // Format 2 hashed rows and width, 3 the count and width.
+    all.add(v3 ? entry_hash(name, kind, count, width, b.data(), b.size())
+               : entry_hash(name, kind, rows, width, b.data(), b.size()));
     e.width = width;
     if (kind == 'd') {
-      e.d.resize(rows * width);
+      e.d.resize(count);
       std::memcpy(e.d.data(), b.data(), b.size());
     } else if (kind == 'i') {
-      e.i.resize(rows * width);
+      e.i.resize(count);
       std::memcpy(e.i.data(), b.data(), b.size());
     } else {
       e.text.assign(b.begin(), b.end());
     }
     entries_[name] = std::move(e);
   }
-  H5Tclose(text_type);
+  H5Tclose(byte_text);
   H5Fclose(file);
   if (ok && hex(all.h) != checksum) {
     ok = false;

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "ibdem/scene/resolved_text.hpp"
 #include "ibdem/util/error.hpp"
 #include "table_reader.hpp"
 
@@ -89,7 +90,7 @@ class Loader {
     o << "# Resolved scene: " << file_ << " with every default filled in.\n";
     for (const auto& ov : overrides_) o << "# --set " << ov << "\n";
     o << out_ << "\n";
-    s.resolved_toml = o.str();
+    s.resolved_toml = with_shortest_floats(o.str());
     return s;
   }
 

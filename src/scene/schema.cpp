@@ -11,6 +11,7 @@
 #include "ibdem/gas/boundary.hpp"
 #include "ibdem/scene/scene.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/number_text.hpp"
 
 namespace ibdem::schema {
 
@@ -37,11 +38,7 @@ bool Range::contains(double v) const {
   return true;
 }
 
-static std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+static std::string num(double v) { return shortest(v); }
 
 std::string Range::describe() const {
   const bool lo = min > -kInf, hi = max < kInf;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "ibdem/util/number_text.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -20,14 +21,17 @@ static std::string show(const toml::node& n) {
   std::ostringstream s;
   if (n.is_string())
     s << '"' << n.as_string()->get() << '"';
-  else if (auto a = n.as_array())
-    s << *a;
+  else if (auto a = n.as_array()) {
+    s << "[";
+    for (std::size_t k = 0; k < a->size(); ++k) s << (k ? ", " : "") << show(*a->get(k));
+    s << "]";
+  }
   else if (n.is_table())
     s << "{ ... }";
   else if (auto i = n.as_integer())
     s << i->get();
   else if (auto f = n.as_floating_point())
-    s << f->get();
+    s << shortest(f->get());
   else if (auto b = n.as_boolean())
     s << (b->get() ? "true" : "false");
   return s.str();

@@ -6,6 +6,7 @@
 // exit 1 naming the file, never with a crash.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <string>
 
@@ -134,6 +135,29 @@ TEST_CASE("run prints a start-up header with every warning; absurd output interv
   REQUIRE(header != std::string::npos);
   CHECK(r.out.find("gas step 5.01575e-05 s") != std::string::npos);  // 108 DEM steps, as check says
   CHECK(r.out.find("frames: ") != std::string::npos);
+  // The probe files' disk estimate against what a 1 ms run writes (rows
+  // every 0.1 and 0.2 ms, 5 to 10 per file after the one at t = 0): within
+  // 20 % (each row is taken as long as the first one written).
+  const std::string dir_p = fresh_dir("run_safety", "header_probes");
+  const auto rp = run_ibdem("run " + kScene + " --out " + dir_p + " --quiet --threads 1 --end-time 1e-3");
+  REQUIRE(rp.code == 0);
+  const auto probes = rp.out.find("; probes: ");
+  REQUIRE(probes != std::string::npos);
+  std::size_t files = 0;
+  double written = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(dir_p) / "probes")) {
+    ++files;
+    written += static_cast<double>(fs::file_size(e.path()));
+  }
+  std::istringstream said(rp.out.substr(probes + 10));
+  std::size_t n_said = 0;
+  std::string word, unit;
+  double amount = 0;
+  said >> n_said >> word >> word >> amount >> unit;  // "6 files, about 1.23 kB"
+  const double estimate = amount * (unit == "MB" ? 1e6 : unit == "GB" ? 1e9 : 1e3);
+  INFO("estimate " << estimate << " B, written " << written << " B in " << files << " files");
+  CHECK(n_said <= files);  // a histogram's file is written at the end, not estimated
+  CHECK(estimate == Approx(written).epsilon(0.2));
   const auto warn = r.out.find("warning: [output] checkpoint_interval = 1e-07 s is a checkpoint every 1 steps");
   CHECK(warn != std::string::npos);
   CHECK(warn < r.out.find("ibdem: completed"));

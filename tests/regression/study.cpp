@@ -148,7 +148,7 @@ TEST_CASE("ibdem run and check take --set; a bad one exits 2", "[unit][study]") 
   std::stringstream text;
   text << in.rdbuf();
   CHECK(text.str().find("# --set dem.rayleigh_fraction=0.3") != std::string::npos);
-  CHECK(text.str().find("rayleigh_fraction = 0.29999") != std::string::npos);
+  CHECK(text.str().find("rayleigh_fraction = 0.3\n") != std::string::npos);  // shortest round-trip form
   CHECK(run_ibdem("run " + kHertz + " --set --out study_test/x").code == 2);
 }
 

@@ -135,6 +135,37 @@ TEST_CASE("SIGTERM writes a checkpoint, exits 130, and --resume reaches the same
   require_same_outputs(full, cut);
 }
 
+TEST_CASE("a format-2 checkpoint (0.5's first layout) resumes to the uninterrupted run, bit for bit", "[restart]") {
+  // tests/restart/format2/run: the scene's run folder at 1 ms written by
+  // commit f6a87ae (rows x width datasets, byte-array text, 17-digit floats
+  // in the resolved scene). Resumed here to 2 ms, it must end as this
+  // build's own run from 0 to 2 ms. Both halves run the same physics as
+  // long as the DEM, gas and bodies compute as at f6a87ae; a change that
+  // alters their round-off makes this comparison fail and the fixture must
+  // then be written again with the build of that change's parent (the
+  // scene's header says how).
+  const std::string fixture = std::string(IBDEM_TEST_DATA) + "/restart/format2";
+  const std::string full = fresh_dir("format2_full"), resumed = fresh_dir("format2_resumed");
+  fs::remove_all(resumed);
+  fs::copy(fixture + "/run", resumed, fs::copy_options::recursive);
+  const CheckpointReader old(resumed + "/checkpoint.h5");
+  CHECK(old.format() == "ibdem checkpoint 2");
+  CHECK(old.scalar("run/time") == Approx(1e-3).margin(1e-4));
+  REQUIRE(run(fixture + "/scene.toml", full, "--threads 1").code == 0);
+  const auto res = run_ibdem("run --resume " + resumed + " --quiet --threads 1");
+  INFO(res.out);
+  REQUIRE(res.code == 0);
+  CHECK(CheckpointReader(resumed + "/checkpoint.h5").format() == "ibdem checkpoint 3");
+  const auto diff = differing_entries(full + "/checkpoint.h5", resumed + "/checkpoint.h5");
+  for (const auto& d : diff) UNSCOPED_INFO("differs: " << d);
+  CHECK(diff.empty());
+  for (const auto& e : fs::directory_iterator(fs::path(full) / "probes")) {
+    INFO(e.path().filename().string());
+    CHECK(slurp(e.path()) == slurp(fs::path(resumed) / "probes" / e.path().filename()));
+  }
+  CHECK(slurp(fs::path(full) / "gas_steps.csv") == slurp(fs::path(resumed) / "gas_steps.csv"));
+}
+
 TEST_CASE("bad checkpoints are refused with exit 2 and a message naming the file", "[restart]") {
   const std::string good = fresh_dir("good");
   REQUIRE(run(kScene2, good, "--threads 1 --end-time 1e-3").code == 0);

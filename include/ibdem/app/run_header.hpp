@@ -20,10 +20,12 @@ struct RunPlan {
   double start_time = 0, end_time = 0;
   std::uint64_t frames = 0, checkpoints = 0;
   double frame_bytes = 0, checkpoint_bytes = 0;  // measured on the first written, else estimated
+  std::size_t probe_files = 0;
+  double probe_bytes = 0;  // the probe files at the end: as written, and the rows due (run.cpp run_plan)
 };
 
 // Warnings about the output schedule of a plan: more than 1e4 frames, or a
-// checkpoint every few steps.
+// checkpoint every few steps, probe files of more than 1 GB.
 std::vector<std::string> output_warnings(const Scene& s, const RunPlan& p);
 
 void print_run_header(std::ostream& o, const Scene& s, const std::string& out_dir, const RunPlan& p,

@@ -38,6 +38,9 @@ class RunOutputs {
   void checkpoint(double t);
   // The run has stopped at t: the probes' last files.
   void finish(double t);
+  // Everything written so far onto the disk (probe files, the gas log);
+  // throws RunError naming the file if it cannot be.
+  void flush();
 
   const std::vector<std::unique_ptr<Probe<D>>>& probes() const { return probes_; }
   std::size_t frames() const { return frames_ ? frames_->frames() : 0; }

@@ -1,13 +1,18 @@
 #pragma once
-// checkpoint.h5: the run's state (util/state_archive.hpp) in an HDF5 file.
+// checkpoint.h5: the run's state (util/state_archive.hpp) in an HDF5 file
+// that also reads as data (docs/checkpoints.md has an h5py example).
 //
 // The writer fills `<path>.tmp` and renames it over `<path>` only once the
 // file is complete and closed, so a crash during a write never destroys the
-// last good checkpoint. Each array is a dataset (rows x width, doubles or
-// int64; large ones deflated), text a fixed-length string; the root carries
-// a format version and a checksum (FNV-1a over every entry's name, shape and
-// bytes, in name order), which the reader verifies before anything is used:
-// a truncated or altered file is refused with a message naming it.
+// last good checkpoint. Arrays are datasets in their natural shapes (N for
+// one value per particle, N x 3 for vectors, grid fields nz x ny x nx with
+// their ghost layers and location as attributes; large ones deflated),
+// single values attributes of their group, text HDF5 strings; the root
+// carries a format version, an index and a checksum (FNV-1a over every
+// entry's name, kind, size and bytes, in name order), which the reader
+// verifies before anything is used: a truncated or altered file is refused
+// with a message naming it. Format 2 files (ibdem 0.5 before this layout)
+// are still read.
 #include <map>
 #include <memory>
 #include <string>
@@ -27,6 +32,9 @@ class CheckpointWriter final : public StateWriter {
   void write(const std::string& name, const std::vector<double>& v, std::size_t width) override;
   void write(const std::string& name, const std::vector<std::int64_t>& v, std::size_t width) override;
   void write_text(const std::string& name, const std::string& text) override;
+  void scalar(const std::string& name, double x) override;
+  void integer(const std::string& name, std::int64_t x) override;
+  void grid(const std::string& name, const std::vector<double>& v, const GridShape& shape) override;
   // Writes the checksum, closes and renames; throws RunError on I/O failure.
   void commit();
 
@@ -48,6 +56,8 @@ class CheckpointReader final : public StateReader {
   bool has(const std::string& name) const override;
   [[noreturn]] void fail(const std::string& what) const override;
   const std::string& path() const { return path_; }
+  // The file's format version ("ibdem checkpoint 3").
+  const std::string& format() const { return format_; }
   // Every entry's name, in order (tests compare checkpoints entry by entry).
   std::vector<std::string> names() const;
   // An entry as bytes: its kind, row width and data (exact comparisons).
@@ -62,7 +72,7 @@ class CheckpointReader final : public StateReader {
     char kind = 'd';  // d, i or t
   };
   const Entry& entry(const std::string& name, char kind) const;
-  std::string path_;
+  std::string path_, format_;
   std::map<std::string, Entry> entries_;
 };
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "ibdem/util/number_text.hpp"
+
 namespace ibdem {
 
 class Json {
@@ -32,10 +34,7 @@ class Json {
   }
   static std::string number(double v) {
     if (!std::isfinite(v)) return "null";
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
+    return shortest(v);  // round-trips: the fewest digits that read back exactly
   }
 
   // An object built member by member, in order.

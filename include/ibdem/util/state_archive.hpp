@@ -6,7 +6,9 @@
 //
 // Names are paths ("dem/particles/x"). Every array is stored as doubles or
 // 64-bit integers with a row width (D for a position), so restoring is
-// exact: integers and doubles round-trip bit for bit.
+// exact: integers and doubles round-trip bit for bit. A writer may keep
+// more of the meaning (single values, grid shapes) for readers of the file
+// as data; what is read back is the same either way.
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -23,8 +25,20 @@ class StateWriter {
   virtual void write(const std::string& name, const std::vector<std::int64_t>& v, std::size_t width) = 0;
   virtual void write_text(const std::string& name, const std::string& text) = 0;
 
-  void scalar(const std::string& name, double x) { write(name, std::vector<double>{x}, 1); }
-  void integer(const std::string& name, std::int64_t x) { write(name, std::vector<std::int64_t>{x}, 1); }
+  // One value (a file may keep it as an attribute of its group).
+  virtual void scalar(const std::string& name, double x) { write(name, std::vector<double>{x}, 1); }
+  virtual void integer(const std::string& name, std::int64_t x) { write(name, std::vector<std::int64_t>{x}, 1); }
+
+  // A field on a grid, in storage order (first axis fastest): `dims` values
+  // per axis, first axis first, of which `ghost` layers on each side lie
+  // outside the interior; `location` says where the values sit ("cell
+  // centres", "x faces", ...). Read back as a plain array.
+  struct GridShape {
+    std::vector<std::size_t> dims;
+    int ghost = 0;
+    std::string location;
+  };
+  virtual void grid(const std::string& name, const std::vector<double>& v, const GridShape&) { write(name, v, 1); }
 
   // Any array of doubles, Vec<D>, or integers.
   template <typename T>
