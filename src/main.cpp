@@ -364,7 +364,8 @@ int cmd_geometry(const std::vector<std::string>& a) {
     << "  triangles read       " << r.triangles_read << "\n"
     << "  vertices             " << r.vertices << " (" << r.duplicate_vertices_merged << " duplicates merged)\n"
     << "  triangles kept       " << r.triangles << " (" << r.degenerate_faces_dropped << " degenerate, "
-    << r.duplicate_faces_dropped << " duplicate dropped; " << r.faces_reoriented << " reoriented)\n"
+    << r.duplicate_faces_dropped << " duplicate dropped; " << r.faces_reoriented << " reoriented"
+    << (r.repaired() ? "; after the repair below" : "") << ")\n"
     << "  bounding box         " << point(r.lower) << " .. " << point(r.upper) << " m\n";
   if (units != "m")
     o << "                       " << point(r.lower * (1 / r.scale)) << " .. " << point(r.upper * (1 / r.scale)) << " "

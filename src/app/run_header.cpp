@@ -45,6 +45,12 @@ std::vector<std::string> output_warnings(const Scene& s, const RunPlan& p) {
       << format_bytes(p.checkpoint_bytes) << ": the run will spend its time writing them";
     w.push_back(m.str());
   }
+  if (p.gas_dt > s.end_time) {  // one gas step is the whole run
+    std::ostringstream m;
+    m << "[gas] time_step = " << p.gas_dt << " s: the run ends at t = " << p.end_time
+      << " s, the whole gas step nearest [scene] end_time = " << s.end_time << " s";
+    w.push_back(m.str());
+  }
   if (p.probe_bytes > 1e9) {
     std::ostringstream m;
     m << "the " << p.probe_files << " probe files will take about " << format_bytes(p.probe_bytes)

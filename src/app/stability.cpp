@@ -12,6 +12,7 @@
 #include "ibdem/geometry/mesh_shape.hpp"
 #include "ibdem/geometry/stl_surface.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/number_text.hpp"
 
 namespace ibdem {
 
@@ -282,7 +283,14 @@ void enforce_hard_limits(const Scene& s, const std::vector<StepLimit>& limits) {
 
 int gas_substeps(const Scene& s, double dem_dt) {
   if (!s.gas) return 1;
-  return std::max(1, static_cast<int>(std::lround(s.gas->time_step / dem_dt)));
+  const double ts = s.gas->time_step, ratio = ts / dem_dt;
+  // 1e9 DEM steps per gas step or more do not fit the step counts (the
+  // header warns of a gas step longer than the run).
+  if (!(ratio < 1e9))
+    throw InputError(s.file + ": [gas] time_step = " + shortest(ts) + " s is " + num(ratio) + " DEM steps of " +
+                     num(dem_dt) + " s (at most 1e9); the gas needs a step well below the run's length (typically "
+                     "1e-5 to 1e-4 s, docs/gas.md)");
+  return std::max(1, static_cast<int>(std::lround(ratio)));
 }
 
 void gas_limits(const Scene& s, double dem_dt, const std::vector<double>& rmin, std::vector<StepLimit>& out,

@@ -152,6 +152,9 @@ TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
                {"[gas] time_step", "gas_viscous_diffusion", "lower it below", "viscous = \"implicit\""}, "run");
   expect_error("gas_dt_check", gas_explicit + "time_step = 0.1\n", {"gas_viscous_diffusion", "REFUSED"});
   expect_error("gas_dt_implicit", gas + "viscous = \"implicit\"\ntime_step = 0.1\n", {"[gas] time_step", "gas_drag_relaxation_glass"}, "run");
+  // A gas step of 1e300 s: once taken as one DEM step (the step ratio
+  // overflowed its integer), now refused.
+  expect_error("gas_dt_absurd", gas + "time_step = 1e300\n", {"[gas] time_step = 1e+300 s", "at most 1e9"});
   expect_error("gas_cells_count", kBase + "\n[gas]\ncells = [4, 4, 4]\n", {"[gas]", "cells", "2 cell counts"});
   expect_error("gas_cells_one", kBase + "\n[gas]\ncells = [1, 4]\n", {"cells", "at least 2 cells"}, "run");
   expect_error("gas_wall_normal",
