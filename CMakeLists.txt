@@ -45,7 +45,8 @@ configure_file(include/ibdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ibdem/
 
 # The simulation core: scene schema, DEM, gas, coupling, probes. No VTK, no HDF5.
 file(GLOB_RECURSE IBDEM_CORE_SOURCES CONFIGURE_DEPENDS
-     src/scene/*.cpp src/dem/*.cpp src/gas/*.cpp src/coupling/*.cpp src/ibm/*.cpp src/probes/*.cpp)
+     src/scene/*.cpp src/dem/*.cpp src/gas/*.cpp src/coupling/*.cpp src/ibm/*.cpp src/probes/*.cpp
+     src/parallel/*.cpp)
 add_library(ibdem_core STATIC ${IBDEM_CORE_SOURCES})
 target_include_directories(ibdem_core PUBLIC include ${CMAKE_BINARY_DIR}/generated
                            PRIVATE ${OSMESA_INCLUDE_DIRS})

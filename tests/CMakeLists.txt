@@ -6,7 +6,7 @@ add_library(ibdem_test_main STATIC test_main.cpp)
 target_link_libraries(ibdem_test_main PUBLIC Catch2::Catch2)
 
 function(ibdem_test name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "NO_CTEST" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ibdem_core ibdem_test_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -15,6 +15,9 @@ function(ibdem_test name)
       IBDEM_BINARY="$<TARGET_FILE:ibdem>"
       IBDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
       IBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(T_NO_CTEST)  # run by tests of its own (under mpirun)
+    return()
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set(label ${T_LABEL})
   if(NOT label)
@@ -127,3 +130,13 @@ add_dependencies(validation_plates_bed ibdem)
 ibdem_test(regression_run_safety SOURCES regression/run_safety.cpp TIMEOUT 600)
 add_dependencies(regression_run_safety ibdem)
 ibdem_test(unit_placed_shape SOURCES unit/placed_shape.cpp LIBS ibdem_geometry)
+
+# MPI (issue 19): the DEM divided between 1, 2 and 4 ranks against one
+# process, under mpirun (--oversubscribe: the 2-core CI machine; as root).
+ibdem_test(mpi_dem_decomposition SOURCES mpi/dem_decomposition.cpp NO_CTEST)
+foreach(np 1 2 4)
+  add_test(NAME mpi_dem_decomposition_${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_dem_decomposition>)
+  set_tests_properties(mpi_dem_decomposition_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 600
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+endforeach()

@@ -49,6 +49,8 @@ void DemSolver<D>::rebuild() {
   std::vector<std::uint32_t> old_offset = std::move(nl_.offset), old_partner = std::move(nl_.partner);
   ContactStore<D> old = std::move(pairs_);
   std::vector<std::int64_t> old_id = p_.id;
+  std::vector<PairRecord<D>> arrived;
+  if (halo_) migrate(old_offset, old_partner, old, arrived);  // ghosts dropped, owned ones exchanged
 
   if (s_.sort_interval > 0 && nl_.builds() % s_.sort_interval == 0) {
     const std::vector<std::uint32_t> order = nl_.cell_order(p_);
@@ -57,14 +59,112 @@ void DemSolver<D>::rebuild() {
     for (auto& b : bodies_c_) b.permute(order);
     if (!f_ext_.empty()) Particles<D>::permute_field(f_ext_, order);
   }
+  if (halo_) {  // ghosts after the owned particles; their contact rows unused
+    halo_->build_ghosts(p_, n_own_);
+    for (auto& w : walls_c_) {
+      w.hist.resize(p_.size(), {Vec<D>::zero(), 0.0});
+      if (rolling_) w.roll.resize(p_.size(), spin_zero<D>());
+    }
+  }
   nl_.build(p_);
-  index_of_id_.assign(p_.size(), 0);
+  if (halo_) {
+    nl_.keep_owned_first(n_own_);
+    index_of_id_.assign(n_total_, kNone);
+  } else {
+    index_of_id_.assign(p_.size(), 0);
+  }
   for (std::size_t i = 0; i < p_.size(); ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
   pairs_.assign(nl_.pair_count(), rolling_);
   if (!old_offset.empty()) transfer_history(old_offset, old_partner, old, old_id);
+  if (halo_) apply_records(arrived);
   find_body_candidates();
   split_work();
   tm_.neighbor += seconds_since(t0);
+}
+
+// The owned particles that left this rank's slab go to their neighbour
+// with their wall contacts and the history of every active pair they are
+// in (seen from them); ghosts are dropped, to be sent afresh.
+template <int D>
+void DemSolver<D>::migrate(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
+                           const ContactStore<D>& old, std::vector<PairRecord<D>>& arrived) {
+  const std::vector<std::uint32_t> leave = halo_->leaving(p_, n_own_);
+  std::vector<PairRecord<D>> out;
+  if (!leave.empty() && !old_offset.empty()) {
+    std::vector<char> is_leaving(p_.size(), 0);
+    for (std::uint32_t i : leave) is_leaving[i] = 1;
+    for (std::size_t i = 0; i + 1 < old_offset.size(); ++i)
+      for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k) {
+        const auto& h = old.hist[k];
+        if (h.radius <= 0.0) continue;
+        const std::uint32_t j = old_partner[k];
+        const Spin<D> roll = rolling_ ? old.roll[k] : spin_zero<D>();
+        if (is_leaving[i]) out.push_back({p_.id[i], p_.id[j], h, roll});
+        if (is_leaving[j]) out.push_back({p_.id[j], p_.id[i], {-h.force, h.radius}, -roll});
+      }
+  }
+  std::vector<ContactStore<D>*> stores;
+  for (auto& w : walls_c_) stores.push_back(&w);
+  n_own_ = halo_->migrate(p_, n_own_, leave, stores, out, arrived);
+}
+
+// Pair histories that came with migrating particles, into the new list.
+template <int D>
+void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
+  auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+    if (a >= n_own_) return -1;  // ghosts list nothing
+    for (std::uint32_t k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k)
+      if (nl_.partner[k] == b) return k;
+    return -1;
+  };
+  for (const auto& r : records) {
+    const std::uint32_t a = index_of_id_[r.a], b = index_of_id_[r.b];
+    if (a == kNone || b == kNone) continue;
+    if (std::int64_t q = find(a, b); q >= 0) {
+      pairs_.hist[q] = r.h;
+      if (rolling_) pairs_.roll[q] = r.roll;
+    } else if ((q = find(b, a)) >= 0) {
+      pairs_.hist[q] = {-r.h.force, r.h.radius};
+      if (rolling_) pairs_.roll[q] = -r.roll;
+    }
+  }
+}
+
+template <int D>
+void DemSolver<D>::distribute(MPI_Comm comm, const SlabSplit& split) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  if (size == 1) return;
+  if (bodies_) throw InputError("bodies are not yet divided between MPI ranks: run a scene with [[bodies]] on one rank");
+  if (!f_ext_.empty()) throw InputError("gas drag is not yet divided between MPI ranks: run a scene with [gas] on one rank");
+  double rmax = 0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  n_total_ = p_.size();
+  halo_ = std::make_unique<ParticleHalo<D>>(comm, split, 2 * rmax + run_.skin);
+  const std::vector<std::uint32_t> own = halo_->owned_of(p_);
+  p_.permute(own);
+  p_.resize(own.size());
+  n_own_ = own.size();
+  // A fresh start on the slab: as the constructor's, no history yet.
+  for (auto& w : walls_c_) w.assign(n_own_, rolling_);
+  nl_ = NeighborList<D>();
+  nl_.configure(halo_->local_box(box_, run_.skin), rmax, run_.skin, 2 * n_own_);
+  pairs_ = {};
+  rebuild();
+  compute_forces();
+}
+
+template <int D>
+std::vector<WallLoad<Vec<D>>> DemSolver<D>::total_wall_loads() const {
+  if (!halo_) return wall_loads_;
+  std::vector<double> local, total(walls_.size() * 2 * D);
+  for (const auto& l : wall_loads_)
+    for (int k = 0; k < D; ++k) local.push_back(l.force[k]), local.push_back(l.impulse[k]);
+  MPI_Allreduce(local.data(), total.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, halo_->comm());
+  std::vector<WallLoad<Vec<D>>> out(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (int k = 0; k < D; ++k) out[w].force[k] = total[(w * D + k) * 2], out[w].impulse[k] = total[(w * D + k) * 2 + 1];
+  return out;
 }
 
 template <int D>
@@ -72,7 +172,7 @@ void DemSolver<D>::split_work() {
   // A particle costs its integration and wall tests (~2 listed pairs) plus
   // its listed pairs; ranges are cut at equal shares of the total.
   const int nt = std::max(1, run_.threads);
-  const std::size_t n = p_.size();
+  const std::size_t n = owned();
   split_.assign(nt + 1, static_cast<std::uint32_t>(n));
   split_[0] = 0;
   if (nt == 1 || n == 0) return;
@@ -159,6 +259,7 @@ void DemSolver<D>::transfer_history(const std::vector<std::uint32_t>& old_offset
       const auto& h = old.hist[k];
       if (h.radius <= 0.0) continue;
       const std::uint32_t a = index_of_id_[old_id[i]], b = index_of_id_[old_id[old_partner[k]]];
+      if (a == kNone || b == kNone) continue;  // a partner no longer on this rank
       if (std::int64_t q = find(a, b); q >= 0) {
         pairs_.hist[q] = h;
         if (rolling_) pairs_.roll[q] = old.roll[k];
@@ -177,6 +278,7 @@ template <class Law, bool Rolling>
 void DemSolver<D>::forces_range(const Law& law, std::uint32_t lo, std::uint32_t hi, ThreadScratch& sc) {
   const double dt = run_.dt;
   const bool has_ext = !f_ext_.empty();
+  const std::size_t n_own = owned();  // partners from here on are ghosts: their owner adds the reaction
   auto& deferred = sc.deferred;
   deferred.clear();
   // Eq. 1: gravity and external (fluid) forces; only this thread writes
@@ -219,7 +321,7 @@ void DemSolver<D>::forces_range(const Law& law, std::uint32_t lo, std::uint32_t 
       if (j >= lo && j < hi) {
         p_.f[j] -= r.force;
         p_.t[j] += r.torque_j;
-      } else {
+      } else if (j < n_own) {
         deferred.push_back({j, -r.force, r.torque_j});
       }
       sc.note(overlap / std::min(ri, rj), i, {PartnerKind::Particle, j});
@@ -359,7 +461,7 @@ void DemSolver<D>::compute_forces() {
   const auto t0 = Clock::now();
   const int nth = std::max(1, run_.threads);
   if (nth == 1) {
-    forces_range(0, static_cast<std::uint32_t>(p_.size()), 0);
+    forces_range(0, static_cast<std::uint32_t>(owned()), 0);
   } else {
 #pragma omp parallel num_threads(nth)
     {
@@ -422,6 +524,7 @@ void DemSolver<D>::step() {
     auto once = [&] {
       double m = 0;
       for (int t = 0; t < nt; ++t) m = std::max(m, scratch_[t].max_disp2);
+      if (halo_) m = halo_->max(m);  // every rank rebuilds at once
       if (m > 0.25 * nl_.skin() * nl_.skin()) {
         const auto tr = Clock::now();
         rebuild();
@@ -433,14 +536,17 @@ void DemSolver<D>::step() {
         rebuilt = true;
         t_rebuild = seconds_since(tr);
         tm_.neighbor += t_rebuild;
+      } else if (halo_) {
+        halo_->update_ghosts(p_, n_own_);  // the neighbours' drifted particles
       }
     };
     if (nt == 1) {
       once();
     } else {
 #pragma omp barrier
-#pragma omp single
-      once();  // implicit barrier
+#pragma omp master
+      once();  // on the main thread: MPI is initialised MPI_THREAD_FUNNELED
+#pragma omp barrier
     }
     lo = split_[tid];  // a rebuild re-sorts and re-splits
     hi = split_[tid + 1];
@@ -478,14 +584,18 @@ void DemSolver<D>::step() {
   double check = 0;
   for (int t = 0; t < nth; ++t) check += scratch_[t].check;
   ++steps_;
-  if (!std::isfinite(check) || max_overlap_ > max_overlap_limit_) check_state();
+  const bool bad = !std::isfinite(check) || max_overlap_ > max_overlap_limit_;
+  if (halo_ && halo_->max(bad ? 1.0 : 0.0) > 0 && !bad)  // every rank stops together
+    throw RunError("stopped at DEM step " + std::to_string(steps_) + ": another MPI rank's particles went wrong (its "
+                   "message says where)");
+  if (bad) check_state();
 }
 
 // Says where the state went wrong; called only once it has.
 template <int D>
 void DemSolver<D>::check_state() const {
   std::ostringstream m;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     bool ok = true;
     for (int k = 0; k < D; ++k) ok &= std::isfinite(p_.x[i][k]) && std::isfinite(p_.v[i][k]) && std::isfinite(p_.f[i][k]);
     if (!ok) {
@@ -512,7 +622,7 @@ void DemSolver<D>::check_state() const {
 template <int D>
 template <typename F>
 void DemSolver<D>::for_each_contact(F&& f) const {
-  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+  for (std::uint32_t i = 0; i < owned(); ++i) {
     const double ri = p_.radius[i], mi = p_.mass[i];
     for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
       const std::uint32_t j = nl_.partner[k];
@@ -581,7 +691,7 @@ std::vector<int> DemSolver<D>::coordination_numbers() const {
 template <int D>
 double DemSolver<D>::kinetic_energy() const {
   double e = 0;
-  for (std::size_t i = 0; i < p_.size(); ++i)
+  for (std::size_t i = 0; i < owned(); ++i)
     e += 0.5 * p_.mass[i] * dot(p_.v[i], p_.v[i]) + 0.5 / p_.inv_inertia[i] * spin_dot(p_.w[i], p_.w[i]);
   return e;
 }

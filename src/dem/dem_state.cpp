@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ibdem/dem/dem_solver.hpp"
+#include "ibdem/util/error.hpp"
 
 namespace ibdem {
 
@@ -39,6 +40,7 @@ void load_particles(const StateReader& r, Particles<D>& p) {
 
 template <int D>
 void DemSolver<D>::save_state(StateWriter& w) const {
+  if (halo_) throw RunError("checkpoints of particles divided between MPI ranks are not written yet (issue 19)");
   Particles<D>::for_each_field(
       p_, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));

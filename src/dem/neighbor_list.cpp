@@ -155,6 +155,41 @@ void NeighborList<D>::build(Particles<D>& p) {
   ++builds_;
 }
 
+template <int D>
+void NeighborList<D>::keep_owned_first(std::size_t n_own) {
+  const std::size_t n = offset.size() - 1;
+  // The image of the partner seen from the other side: -L <-> +L per axis.
+  auto inverse = [](std::uint8_t code) {
+    std::uint8_t c = 0;
+    for (int k = 0; k < 3; ++k) c |= static_cast<std::uint8_t>((2 - ((code >> (2 * k)) & 3u)) << (2 * k));
+    return c;
+  };
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      if (i < n_own) ++start[i + 1];
+      else if (j < n_own) ++start[j + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1), new_partner(start[n]);
+  std::vector<std::uint8_t> new_shift(start[n]);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      if (i < n_own) {
+        new_partner[fill[i]] = j;
+        new_shift[fill[i]++] = shift[k];
+      } else if (j < n_own) {
+        new_partner[fill[j]] = static_cast<std::uint32_t>(i);
+        new_shift[fill[j]++] = inverse(shift[k]);
+      }
+    }
+  offset.swap(start);
+  partner.swap(new_partner);
+  shift.swap(new_shift);
+}
+
 template class NeighborList<2>;
 template class NeighborList<3>;
 

@@ -2,9 +2,11 @@
 // The DEM engine (Eqs. 1-2, 34-36): contact forces, velocity-Verlet
 // integration, neighbor list, contact history, domain walls, bodies.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ibdem/dem/contact/contact_law.hpp"
+#include "ibdem/dem/contact_store.hpp"
 #include "ibdem/dem/dem_settings.hpp"
 #include "ibdem/dem/material_table.hpp"
 #include "ibdem/dem/neighbor_list.hpp"
@@ -12,6 +14,7 @@
 #include "ibdem/dem/walls.hpp"
 #include "ibdem/ibm/periodic_images.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
+#include "ibdem/parallel/particle_halo.hpp"
 #include "ibdem/util/state_archive.hpp"
 
 namespace ibdem {
@@ -29,22 +32,6 @@ enum class PartnerKind : std::uint8_t { Particle, Wall, Body };
 struct Partner {
   PartnerKind kind = PartnerKind::Particle;
   std::uint32_t index = 0;  // particle index, wall or body number
-};
-
-// The state of a set of contacts: the tangential spring of each, and the
-// rolling spring when some pair resists rolling (else empty).
-template <int D>
-struct ContactStore {
-  std::vector<contact::TangentialHistory<D>> hist;
-  std::vector<Spin<D>> roll;
-  void assign(std::size_t n, bool rolling) {
-    hist.assign(n, {Vec<D>::zero(), 0.0});
-    roll.assign(rolling ? n : 0, spin_zero<D>());
-  }
-  void permute(const std::vector<std::uint32_t>& order) {
-    Particles<D>::permute_field(hist, order);
-    if (!roll.empty()) Particles<D>::permute_field(roll, order);
-  }
 };
 
 template <int D>
@@ -102,6 +89,20 @@ class DemSolver {
   // Index of each particle id (ids are 0..N-1).
   std::uint32_t index_of(std::int64_t id) const { return index_of_id_[id]; }
 
+  // MPI (issue 19): every rank built the solver with the same full set of
+  // particles; from here on each keeps and steps the particles of its slab
+  // of `split`, with ghost copies of its neighbours' within twice the
+  // largest radius plus the skin (parallel/particle_halo.hpp). One rank in
+  // `comm`: nothing changes. Not yet with bodies, drag or checkpoints
+  // (refused with InputError).
+  void distribute(MPI_Comm comm, const SlabSplit& split);
+  // The particles this rank steps: the first owned() of particles(); the
+  // rest are ghosts. Without distribute(): all of them.
+  std::size_t owned() const { return halo_ ? n_own_ : p_.size(); }
+  const ParticleHalo<D>* halo() const { return halo_.get(); }
+  // Force and impulse on every wall summed over the ranks (collective).
+  std::vector<WallLoad<Vec<D>>> total_wall_loads() const;
+
  private:
   struct ThreadScratch;
   void rebuild();
@@ -151,7 +152,15 @@ class DemSolver {
   std::vector<std::vector<std::uint32_t>> body_cand_;  // per body, sorted particle indices
   std::vector<Vec<D>> body_cand_pos_;                  // body centre at the last search
   std::vector<double> body_cand_angle_;                // and its rotation (angle or trace)
-  std::vector<std::uint32_t> index_of_id_;
+  std::vector<std::uint32_t> index_of_id_;  // by id; kNone: not on this rank
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::unique_ptr<ParticleHalo<D>> halo_;
+  std::size_t n_own_ = 0, n_total_ = 0;  // with a halo: owned here, and in all
+  // Migration at a rebuild: the owned particles that leave and the pair
+  // histories that go with them; the records that arrived.
+  void migrate(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
+               const ContactStore<D>& old, std::vector<PairRecord<D>>& arrived);
+  void apply_records(const std::vector<PairRecord<D>>& records);
   std::vector<std::uint32_t> split_;  // thread t owns [split_[t], split_[t + 1])
   struct Deferred {
     std::uint32_t j;

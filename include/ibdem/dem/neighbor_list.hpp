@@ -29,6 +29,12 @@ class NeighborList {
   // particle has moved more than skin / 2 from them (tested in the drift).
   void build(Particles<D>& p);
 
+  // With ghosts (particles from n_own on, copies of other ranks'): every
+  // pair with an owned particle listed under an owned one (a pair first
+  // listed under its ghost is turned round, its image shift inverted), pairs
+  // of two ghosts dropped; ghosts keep empty ranges. Call after build.
+  void keep_owned_first(std::size_t n_own);
+
   // The order that sorts particles by cell (for locality); call before build.
   std::vector<std::uint32_t> cell_order(Particles<D>& p);
   // The cell of a position inside the box (x fastest).
