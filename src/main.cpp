@@ -21,6 +21,7 @@
 #include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/schema.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/mpi_env.hpp"
 #include "ibdem/version.hpp"
 
 namespace ibdem {
@@ -153,6 +154,11 @@ int parse_threads(const std::string& v) {
 }
 
 int cmd_run(const std::vector<std::string>& a) {
+  // Under mpirun -np N (N > 1): MPI from the start; rank 0 alone speaks.
+  if (ibdem::launched_ranks() > 1) {
+    ibdem::ensure_mpi();
+    if (ibdem::mpi_rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return ibdem::kExitRunFailed;
+  }
   ibdem::RunOptions o;
   std::string scene;
   std::vector<std::string> overrides;
@@ -187,7 +193,7 @@ int cmd_run(const std::vector<std::string>& a) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::optional<ibdem::render::FrameWorker> frames;  // [render] frames = true: PNGs during the run
-  if (s.render.frames) {
+  if (s.render.frames && ibdem::mpi_rank() == 0) {
     frames.emplace();
     o.on_frame = [&](const std::string& dir, std::size_t i, double t) { frames->push(dir, i, t); };
   }
@@ -438,7 +444,7 @@ int main(int argc, char** argv) {
     if (cmd == "study") return cmd_study(rest);
     bad_option("unknown command '" + cmd + "'");
   } catch (const ibdem::InputError& e) {
-    std::cerr << "ibdem: error: " << e.what() << "\n";
+    if (ibdem::mpi_rank() == 0) std::cerr << "ibdem: error: " << e.what() << "\n";  // every rank found the same
     return ibdem::kExitBadInput;
   } catch (const ibdem::RunError& e) {
     std::cerr << "ibdem: run failed: " << e.what() << "\n";

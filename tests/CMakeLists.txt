@@ -140,3 +140,8 @@ foreach(np 1 2 4)
   set_tests_properties(mpi_dem_decomposition_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
 endforeach()
+# `mpirun -np 2 / 4 ibdem run` against one rank (it calls mpirun itself).
+ibdem_test(mpi_run_ranks SOURCES mpi/run_ranks.cpp TIMEOUT 900)
+set_tests_properties(mpi_run_ranks PROPERTIES LABELS "default;mpi")
+target_compile_definitions(mpi_run_ranks PRIVATE IBDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(mpi_run_ranks ibdem)

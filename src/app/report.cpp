@@ -125,11 +125,12 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
   if (gas && rec.gas_closed) r.num("gas_mass_drift", (gas->total_mass() - rec.gas_mass0) / rec.gas_mass0);
   else r.null("gas_mass_drift");
   r.integer("threads", rec.threads)
+      .integer("ranks", sim.ranks())
       .integer("frames", static_cast<std::int64_t>(out.frames()))
       .integer("neighbor_builds", dem ? sim.dem().neighbor_builds() : 0)
-      .integer("listed_pairs", dem ? static_cast<std::int64_t>(sim.dem().listed_pairs()) : 0)
-      .integer("active_contacts", dem ? static_cast<std::int64_t>(sim.dem().active_contacts()) : 0)
-      .num("kinetic_energy_final", dem ? sim.dem().kinetic_energy() : 0.0)
+      .integer("listed_pairs", dem ? static_cast<std::int64_t>(sim.listed_pairs()) : 0)
+      .integer("active_contacts", dem ? static_cast<std::int64_t>(sim.active_contacts()) : 0)
+      .num("kinetic_energy_final", dem ? sim.kinetic_energy() : 0.0)
       .add("setup", setup.dump(2))
       .add("timings", timings.dump(2))
       .add("warnings", Json::array(warn_json))

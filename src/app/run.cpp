@@ -19,6 +19,7 @@
 #include "ibdem/app/run_header.hpp"
 #include "ibdem/app/static_checks.hpp"
 #include "ibdem/app/run_outputs.hpp"
+#include "ibdem/app/run_ranks.hpp"
 #include "ibdem/app/simulation.hpp"
 #include "ibdem/app/stability.hpp"
 #include "ibdem/io/checkpoint_file.hpp"
@@ -26,6 +27,7 @@
 #include "ibdem/io/vtk_output.hpp"
 #include "ibdem/scene/resolved_text.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/mpi_env.hpp"
 
 namespace ibdem {
 
@@ -155,22 +157,56 @@ RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& 
 }
 
 template <int D>
+RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunRecord& rec, RunResult& res,
+                   std::unique_ptr<CheckpointReader> resume, Clock::time_point wall0);
+
+template <int D>
 RunResult run_dim(const Scene& s, const RunOptions& o) {
   const auto wall0 = Clock::now();
+  const int ranks = mpi_ranks();  // mpirun -np N: this is rank 0 (run_ranks.hpp)
   RunRecord rec;
   rec.threads = thread_count(o.threads);
   RunResult res;
   res.out_dir = o.out_dir.empty() ? (fs::path("runs") / s.name).string() : o.out_dir;
-  prepare_run_folder(res.out_dir, o.resume, o.overwrite);
-  std::ofstream(fs::path(res.out_dir) / "scene.resolved.toml") << s.resolved_toml;
   std::unique_ptr<CheckpointReader> resume;
-  if (o.resume) {
-    resume = std::make_unique<CheckpointReader>((fs::path(res.out_dir) / "checkpoint.h5").string());
-    check_same_scene(s, *resume);
+  try {
+    if (ranks > 1 && o.resume)
+      throw InputError("--resume on " + std::to_string(ranks) + " MPI ranks: checkpoints are not written on more "
+                       "than one rank yet (issue 19), so there is none to continue from this way; resume on one rank");
+    prepare_run_folder(res.out_dir, o.resume, o.overwrite);
+    std::ofstream(fs::path(res.out_dir) / "scene.resolved.toml") << s.resolved_toml;
+    if (o.resume) {
+      resume = std::make_unique<CheckpointReader>((fs::path(res.out_dir) / "checkpoint.h5").string());
+      check_same_scene(s, *resume);
+    }
+  } catch (...) {
+    broadcast(0);  // the other ranks stop too (exit 2)
+    throw;
   }
+  broadcast(kRanksGo);
 
   Simulation<D> sim(s, rec.threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed),
                     &g_interrupted);
+  if (ranks > 1) {  // the same set-up on every rank; from here each steps its slab
+    sim.distribute(MPI_COMM_WORLD);
+    sim.gather();
+    rec.warnings.push_back("checkpoints are not written on more than one MPI rank yet (issue 19): this run cannot "
+                           "be resumed; " + sim.decomposition());
+  }
+  try {
+    return run_loop(s, o, sim, rec, res, std::move(resume), wall0);
+  } catch (const std::exception& e) {  // rank 0 alone: the others wait in a collective
+    if (ranks == 1) throw;
+    std::cerr << "ibdem: error: " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, dynamic_cast<const InputError*>(&e) ? kExitBadInput : kExitRunFailed);
+    throw;
+  }
+}
+
+template <int D>
+RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunRecord& rec, RunResult& res,
+                   std::unique_ptr<CheckpointReader> resume, Clock::time_point wall0) {
+  const int ranks = sim.ranks();
   const double dt = sim.dem_time_step();
   rec.limits = stability_limits(s, dt, rec.warnings);
   enforce_hard_limits(s, rec.limits);
@@ -194,7 +230,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   rec.step = rec.step0 = sim.steps();
   {
     out.flush();  // the probe files as they stand, for the plan's estimate of their size
-    const RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
+    RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
+    if (ranks > 1) plan.checkpoints = 0;  // not yet on more than one rank
     for (auto& w : output_warnings(s, plan)) rec.warnings.push_back(std::move(w));
     print_run_header(std::cout, s, res.out_dir, plan, rec.warnings);
   }
@@ -207,9 +244,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     char b[160];
     std::string h;
     if (sim.has_particles()) {
-      const auto& dem = sim.dem();
-      std::snprintf(b, sizeof b, "KE %.3g J  contacts %zu  overlap %.3g", dem.kinetic_energy(), dem.active_contacts(),
-                    dem.max_overlap_ratio());
+      std::snprintf(b, sizeof b, "KE %.3g J  contacts %zu  overlap %.3g", sim.kinetic_energy(), sim.active_contacts(),
+                    sim.max_overlap_ratio());
       h += b;
     }
     if (const GasSolver<D>* gas = sim.gas()) {
@@ -222,14 +258,34 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   rec.status = "completed";
   bool estimated = false;  // the estimate of the wall time, once after a short timed start
   std::uint64_t looked = rec.step0;
+  // On more than one rank the others wait at the top of each step for
+  // rank 0's word (run_ranks.hpp), unless the loop ended by telling them
+  // to stop or by a failure they shared (a DEM step fails on every rank).
+  bool others_waiting = ranks > 1;
   try {
     while (rec.step < n_steps) {
-      if (g_interrupted.load(std::memory_order_relaxed)) {
+      const bool stop = g_interrupted.load(std::memory_order_relaxed);
+      if (ranks > 1) {
+        broadcast(stop ? kRanksStop : kRanksStep);
+        others_waiting = stop ? false : true;
+      }
+      if (stop) {
         rec.status = "interrupted";
         break;
       }
-      rec.step += static_cast<std::uint64_t>(sim.advance());  // the paper's procedure, steps 1-9
+      try {
+        rec.step += static_cast<std::uint64_t>(sim.advance());  // the paper's procedure, steps 1-9
+      } catch (const RunError&) {
+        others_waiting = false;
+        throw;
+      }
       const double t = static_cast<double>(rec.step) * dt;
+      if (ranks > 1) {
+        const int next = out.due(t) ? kRanksGather : progress.looks(rec.step) ? kRanksHealth : kRanksNothing;
+        broadcast(next);
+        if (next == kRanksGather) sim.gather();
+        else if (next == kRanksHealth) sim.gather_health();
+      }
       out.after_step(t, rec.step < n_steps);
       progress.update(t, rec.step, sim.particles().size());
       if (!estimated && rec.step - looked >= 256) {
@@ -245,6 +301,8 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
     rec.status = "failed";
     rec.message = "the run failed at t = " + Json::number(static_cast<double>(rec.step) * dt) + " s: " + e.what();
   }
+  if (others_waiting) broadcast(kRanksStop);
+  if (ranks > 1) sim.gather();  // the state at the stop, for finish() and the report
   const double sim_time = static_cast<double>(rec.step) * dt;
   rec.loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
   progress.done(sim_time, rec.step, sim.particles().size());
@@ -286,6 +344,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
 
   res.status = rec.status;
   res.exit_code = rec.status == "failed" ? kExitRunFailed : rec.status == "interrupted" ? kExitInterrupted : 0;
+  broadcast(res.exit_code);  // the other ranks end with it
   res.message = rec.message;
   res.sim_time = sim_time;
   res.wall_seconds = rec.wall;
@@ -386,6 +445,11 @@ void check_dim(const Scene& s, std::ostream& out) {
 }  // namespace
 
 RunResult run_scene(const Scene& s, const RunOptions& o) {
+  if (mpi_rank() != 0) {  // mpirun -np N: the other ranks (run_ranks.cpp)
+    RunResult r;
+    r.exit_code = run_worker(s, o);
+    return r;
+  }
   return s.dimensions == 2 ? run_dim<2>(s, o) : run_dim<3>(s, o);
 }
 

@@ -64,7 +64,7 @@ ProbeInput<D> RunOutputs<D>::probe_input() const {
   ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
   if (sim_.has_particles()) {
     in.walls = &sim_.dem().walls();
-    in.wall_loads = &sim_.dem().wall_loads();
+    in.wall_loads = &sim_.wall_loads();
   }
   return in;
 }
@@ -89,13 +89,12 @@ template <int D>
 void RunOutputs<D>::write_frame(double t) {
   const auto t0 = Clock::now();
   if (sim_.has_particles()) {
-    const DemSolver<D>& dem = sim_.dem();
     std::vector<Vec<D>> fc;
     std::vector<int> z;
     ParticleExtras<D> extras;
-    if (s_.output.contact_force) extras.contact_force = &(fc = dem.contact_force_sum());
-    if (s_.output.coordination_number) extras.coordination = &(z = dem.coordination_numbers());
-    frames_->write_particles(t, dem.particles(), extras);
+    if (s_.output.contact_force) extras.contact_force = &(fc = sim_.contact_force_sum());
+    if (s_.output.coordination_number) extras.coordination = &(z = sim_.coordination_numbers());
+    frames_->write_particles(t, sim_.particles(), extras);
   }
   if (const GasSolver<D>* gas = sim_.gas()) frames_->write_gas(t, *gas, sim_.ibm() ? &sim_.ibm()->cell_alpha() : nullptr);
   if (!sim_.bodies().empty()) frames_->write_bodies(t, sim_.bodies());
@@ -103,6 +102,15 @@ void RunOutputs<D>::write_frame(double t) {
   next_frame_ += s_.output.interval;
   while (next_frame_ <= t) next_frame_ += s_.output.interval;
   tm_.frames += seconds_since(t0);
+}
+
+template <int D>
+bool RunOutputs<D>::due(double t) const {
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const double iv = probes_[k]->spec().interval;
+    if (iv == 0 || t >= next_sample_[k] - half_step_) return true;
+  }
+  return frames_ && t >= next_frame_ - half_step_;
 }
 
 template <int D>
@@ -124,6 +132,7 @@ void RunOutputs<D>::after_step(double t, bool more) {
 
 template <int D>
 void RunOutputs<D>::checkpoint(double t) {
+  if (sim_.ranks() > 1) return;  // not yet on more than one rank (issue 19; the run warns at its start)
   const auto t0 = Clock::now();
   CheckpointWriter w(ckpt_path_);
   w.write_text("run/scene", s_.resolved_toml);

@@ -256,6 +256,49 @@ void ParticleHalo<D>::update_ghosts(Particles<D>& p, std::size_t n_own) const {
 }
 
 template <int D>
+void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, const std::vector<double>& extra,
+                                     int width, Particles<D>& all, std::vector<double>& all_extra) const {
+  std::vector<std::uint32_t> rows(n_own);
+  for (std::uint32_t i = 0; i < n_own; ++i) rows[i] = i;
+  std::vector<char> mine;
+  pack_rows(p, rows, {}, split_.axis, 0.0, mine);
+  for (std::size_t k = 0; k < n_own * width; ++k) put(mine, extra[k]);
+  std::size_t row = width * sizeof(double);
+  Particles<D>::for_each_field(p, [&](const ParticleField&, const auto& f) { row += sizeof(f[0]); });
+  const int ranks = split_.ranks;
+  int size = static_cast<int>(mine.size());
+  std::vector<int> sizes(rank_ == 0 ? ranks : 0), starts(rank_ == 0 ? ranks + 1 : 0, 0);
+  MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm_);
+  std::vector<char> bytes;
+  if (rank_ == 0) {
+    for (int r = 0; r < ranks; ++r) starts[r + 1] = starts[r] + sizes[r];
+    bytes.resize(starts[ranks]);
+  }
+  MPI_Gatherv(mine.data(), size, MPI_BYTE, bytes.data(), sizes.data(), starts.data(), MPI_BYTE, 0, comm_);
+  all = Particles<D>();
+  all_extra.clear();
+  if (rank_ != 0) return;
+  std::vector<double> extra_in;
+  for (int r = 0; r < ranks; ++r) {
+    const char* at = bytes.data() + starts[r];
+    const std::size_t n = sizes[r] / row;
+    unpack_rows(all, n, {}, at);
+    for (std::size_t k = 0; k < n * width; ++k) {
+      double v = 0;
+      take(at, v);
+      extra_in.push_back(v);
+    }
+  }
+  // Into id order: row k of the result holds the particle of id k.
+  std::vector<std::uint32_t> order(all.size());
+  for (std::uint32_t k = 0; k < all.size(); ++k) order[all.id[k]] = k;
+  all.permute(order);
+  all_extra.resize(extra_in.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (int c = 0; c < width; ++c) all_extra[k * width + c] = extra_in[order[k] * width + c];
+}
+
+template <int D>
 double ParticleHalo<D>::max(double x) const {
   double y = 0;
   MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_MAX, comm_);

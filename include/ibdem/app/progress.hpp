@@ -29,6 +29,8 @@ class Progress {
     draw(t, steps, particles, false);
   }
   void done(double t, std::uint64_t steps, std::size_t particles) { draw(t, steps, particles, true); }
+  // Whether update(t, steps, ...) will look at the clock (and may draw a line).
+  bool looks(std::uint64_t steps) const { return steps - checked_ >= 1024; }
   // The run's health, appended to each line (called only when one is drawn).
   void set_health(std::function<std::string()> health) { health_ = std::move(health); }
 

@@ -34,6 +34,9 @@ class RunOutputs {
   // After the step that ended at t: the gas log's row, the samples and the
   // frame due, and a checkpoint if one is due before the end (`more`).
   void after_step(double t, bool more);
+  // Whether after_step(t, ...) will sample a probe or write a frame (on
+  // more than one rank the particles are gathered for it first).
+  bool due(double t) const;
   // checkpoint.h5 now (written whole, then renamed over the last one).
   void checkpoint(double t);
   // The run has stopped at t: the probes' last files.

@@ -3,6 +3,8 @@
 // by step: particles (step 1, Eqs. 1-2), void fractions (step 3), the gas
 // (steps 4-9) with its drag on the particles; the bodies (step 2) plug in
 // beside them.
+#include <mpi.h>
+
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -73,9 +75,38 @@ class Simulation {
   // vacuum, one DEM step. Returns the DEM steps taken.
   int advance();
 
-  // The particles (the DEM's, or none in a scene of the gas alone).
+  // The particles (the DEM's, or none in a scene of the gas alone). On
+  // more than one rank: all of them as of the last gather(), in id order, on
+  // rank 0 (empty elsewhere); the DEM's own are dem().particles().
   bool has_particles() const { return dem_ != nullptr; }
-  const Particles<D>& particles() const { return dem_ ? dem_->particles() : no_particles_; }
+  const Particles<D>& particles() const {
+    return ranks_ > 1 ? gathered_ : dem_ ? dem_->particles() : no_particles_;
+  }
+
+  // MPI ranks (issue 19; simulation_ranks.cpp). Every rank set the scene up
+  // alike; from here each steps the particles of its slab. A scene with gas
+  // or bodies, or without particles, is refused (InputError) on more than
+  // one rank: not divided yet. One rank in `comm`: nothing changes.
+  void distribute(MPI_Comm comm);
+  int ranks() const { return ranks_; }
+  // Collective: the particles, the walls' loads and the DEM's health from
+  // every rank onto rank 0, for the outputs (probes, frames, report).
+  void gather();
+  // Collective: the DEM's health only (energy, contacts, overlap), for a
+  // progress line.
+  void gather_health();
+  // How the particles were divided: the axis, the cuts and the counts.
+  const std::string& decomposition() const { return decomposition_; }
+  // As of the last gather() on more than one rank (rank 0), else the DEM's.
+  const std::vector<WallLoad<Vec<D>>>& wall_loads() const;
+  double kinetic_energy() const;
+  std::size_t active_contacts() const;
+  std::size_t listed_pairs() const;
+  double max_overlap_ratio() const;
+  // Per particle of particles(): contact force sum (N) and coordination
+  // number, for frames that ask for them ([output] fields).
+  std::vector<Vec<D>> contact_force_sum() const;
+  std::vector<int> coordination_numbers() const;
   DemSolver<D>& dem() { return *dem_; }  // has_particles() only
   const DemSolver<D>& dem() const { return *dem_; }
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
@@ -126,6 +157,14 @@ class Simulation {
   SetupReport setup_;
   std::vector<double> gas_only_eps_;  // eps_e = 1: the void fraction without particles
   Particles<D> no_particles_;
+  // On more than one rank (simulation_ranks.cpp): the gathered view.
+  int ranks_ = 1;
+  Particles<D> gathered_;
+  std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), as asked
+  std::vector<WallLoad<Vec<D>>> gathered_loads_;
+  double gathered_ke_ = 0, gathered_overlap_ = 0;
+  std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0;
+  std::string decomposition_;
 };
 
 // The gas grid of a scene (2-D: slab depth = [domain] depth, or the mean

@@ -64,8 +64,8 @@ class DemSolver {
   void reset_timings() { tm_ = {}; }
   std::uint64_t steps() const { return steps_; }
   int neighbor_builds() const { return nl_.builds(); }
-  std::size_t listed_pairs() const { return nl_.pair_count(); }
-  std::size_t active_contacts() const;  // particle-particle, -wall and -body
+  std::size_t listed_pairs() const;     // each pair once, also across ranks
+  std::size_t active_contacts() const;  // particle-particle, -wall and -body; a pair across ranks on one of them
   double kinetic_energy() const;        // translational + rotational
   // Stored in every normal, tangential and rolling spring: particle pairs,
   // walls and bodies.

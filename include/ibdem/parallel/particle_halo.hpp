@@ -62,6 +62,12 @@ class ParticleHalo {
   // The ghosts' x, v and w from their owners (every step between rebuilds).
   void update_ghosts(Particles<D>& p, std::size_t n_own) const;
 
+  // Every rank's owned particles (the first n_own of p) on rank 0, in id
+  // order, with `width` doubles per particle of `extra` beside them (row i
+  // of all_extra belongs to all's particle i); elsewhere `all` is empty.
+  void gather_to_root(const Particles<D>& p, std::size_t n_own, const std::vector<double>& extra, int width,
+                      Particles<D>& all, std::vector<double>& all_extra) const;
+
   // Collectives over every rank.
   double max(double x) const;
   double sum(double x) const;

@@ -1,11 +1,20 @@
 #pragma once
-// MPI, for hypre's solvers: started on first use (a plain `ibdem run` is a
-// singleton MPI process; under mpirun, one rank of many) with
-// MPI_THREAD_FUNNELED (OpenMP threads make no MPI calls), finalized at exit.
-// Commands that need no solver (check, render, plot, geometry) never start it.
+// MPI, for hypre's solvers and the ranks of a run: started on first use (a
+// plain `ibdem run` of a scene with gas is a singleton MPI process; under
+// mpirun, one rank of many) with MPI_THREAD_FUNNELED (OpenMP threads make
+// no MPI calls; the main thread does), finalized at exit. Commands that
+// need no solver (check, render, plot, geometry) never start it.
 namespace ibdem {
 
 void ensure_mpi();
 bool mpi_started();
+// The ranks mpirun started (OpenMPI's OMPI_COMM_WORLD_SIZE; 1 without
+// mpirun), known before MPI starts.
+int launched_ranks();
+// This process's rank and the ranks of MPI_COMM_WORLD (0 and 1 before MPI starts).
+int mpi_rank();
+int mpi_ranks();
+// Broadcasts root's x to every rank (x unchanged on one rank).
+int broadcast(int x);
 
 }  // namespace ibdem

@@ -1,0 +1,156 @@
+// A simulation on several MPI ranks (issue 19, simulation.hpp distribute /
+// gather): the DEM divided into slabs; the outputs read a gathered view on
+// rank 0.
+#include <algorithm>
+#include <sstream>
+
+#include "ibdem/app/simulation.hpp"
+#include "ibdem/parallel/slab_split.hpp"
+#include "ibdem/util/error.hpp"
+
+namespace ibdem {
+
+template <int D>
+void Simulation<D>::distribute(MPI_Comm comm) {
+  int n = 1;
+  MPI_Comm_size(comm, &n);
+  if (n == 1) return;
+  const std::string why = " is not divided between MPI ranks yet (issue 19): run this scene on one rank";
+  if (!dem_) throw InputError(s_.file + ": a scene of the gas alone" + why);
+  if (gas_) throw InputError(s_.file + ": [gas]" + why);
+  if (!bodies_.empty()) throw InputError(s_.file + ": [[bodies]]" + why);
+  Box box;
+  box.lower = s_.lower;
+  box.upper = s_.upper;
+  box.periodic = s_.periodic;
+  Vec<D> g;
+  for (int k = 0; k < D; ++k) g[k] = s_.gravity[k];
+  const Particles<D>& p = dem_->particles();
+  double rmin = 1e300, rmax = 0;
+  for (double r : p.radius) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
+  const double ghost = 2 * rmax + s_.dem.skin * rmin;  // the pair cut-off of the neighbor list
+  const int axis = slab_axis<D>(box, g);
+  SlabSplit split;
+  try {
+    split = balanced_slabs<D>(box, axis, p.x, n, 2 * ghost);
+  } catch (const InputError& e) {
+    throw InputError(s_.file + ": " + e.what());
+  }
+  dem_->distribute(comm, split);
+  ranks_ = n;
+  std::vector<std::uint64_t> counts(n);
+  const std::uint64_t mine = dem_->owned();
+  MPI_Allgather(&mine, 1, MPI_UINT64_T, counts.data(), 1, MPI_UINT64_T, comm);
+  std::ostringstream d;
+  d << n << " MPI ranks, slabs along " << "xyz"[axis] << " cut at equal particle counts (each at least "
+    << 2 * ghost << " m): cuts";
+  for (double c : split.cut) d << " " << c;
+  d << " m; particles";
+  for (auto c : counts) d << " " << c;
+  decomposition_ = d.str();
+}
+
+template <int D>
+void Simulation<D>::gather() {
+  if (ranks_ == 1) return;
+  const DemSolver<D>& dem = *dem_;
+  const std::size_t n = dem.owned();
+  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  std::vector<double> extra;
+  extra.reserve(n * width);
+  if (width > 0) {
+    std::vector<Vec<D>> fc;
+    std::vector<int> z;
+    if (s_.output.contact_force) fc = dem.contact_force_sum();
+    if (s_.output.coordination_number) z = dem.coordination_numbers();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!fc.empty())
+        for (int k = 0; k < D; ++k) extra.push_back(fc[i][k]);
+      if (!z.empty()) extra.push_back(z[i]);
+    }
+  }
+  const ParticleHalo<D>& halo = *dem.halo();
+  halo.gather_to_root(dem.particles(), n, extra, width, gathered_, gathered_extra_);
+  gathered_loads_ = dem.total_wall_loads();
+  gather_health();
+}
+
+template <int D>
+void Simulation<D>::gather_health() {
+  if (ranks_ == 1) return;
+  const DemSolver<D>& dem = *dem_;
+  const ParticleHalo<D>& halo = *dem.halo();
+  gathered_ke_ = halo.sum(dem.kinetic_energy());
+  gathered_overlap_ = halo.max(dem.max_overlap_ratio());
+  gathered_contacts_ = halo.sum(static_cast<std::uint64_t>(dem.active_contacts()));
+  gathered_pairs_ = halo.sum(static_cast<std::uint64_t>(dem.listed_pairs()));
+}
+
+template <int D>
+const std::vector<WallLoad<Vec<D>>>& Simulation<D>::wall_loads() const {
+  return ranks_ > 1 ? gathered_loads_ : dem_->wall_loads();
+}
+
+template <int D>
+double Simulation<D>::kinetic_energy() const {
+  return ranks_ > 1 ? gathered_ke_ : dem_->kinetic_energy();
+}
+
+template <int D>
+std::size_t Simulation<D>::active_contacts() const {
+  return ranks_ > 1 ? gathered_contacts_ : dem_->active_contacts();
+}
+
+template <int D>
+std::size_t Simulation<D>::listed_pairs() const {
+  return ranks_ > 1 ? gathered_pairs_ : dem_->listed_pairs();
+}
+
+template <int D>
+double Simulation<D>::max_overlap_ratio() const {
+  return ranks_ > 1 ? gathered_overlap_ : dem_->max_overlap_ratio();
+}
+
+template <int D>
+std::vector<Vec<D>> Simulation<D>::contact_force_sum() const {
+  if (ranks_ == 1) return dem_->contact_force_sum();
+  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  std::vector<Vec<D>> f(gathered_.size(), Vec<D>::zero());
+  if (!s_.output.contact_force) return f;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (int k = 0; k < D; ++k) f[i][k] = gathered_extra_[i * width + k];
+  return f;
+}
+
+template <int D>
+std::vector<int> Simulation<D>::coordination_numbers() const {
+  if (ranks_ == 1) return dem_->coordination_numbers();
+  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  std::vector<int> z(gathered_.size(), 0);
+  if (!s_.output.coordination_number) return z;
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = static_cast<int>(gathered_extra_[i * width + width - 1]);
+  return z;
+}
+
+template void Simulation<2>::distribute(MPI_Comm);
+template void Simulation<2>::gather();
+template void Simulation<2>::gather_health();
+template const std::vector<WallLoad<Vec<2>>>& Simulation<2>::wall_loads() const;
+template double Simulation<2>::kinetic_energy() const;
+template std::size_t Simulation<2>::active_contacts() const;
+template std::size_t Simulation<2>::listed_pairs() const;
+template double Simulation<2>::max_overlap_ratio() const;
+template std::vector<Vec<2>> Simulation<2>::contact_force_sum() const;
+template std::vector<int> Simulation<2>::coordination_numbers() const;
+template void Simulation<3>::distribute(MPI_Comm);
+template void Simulation<3>::gather();
+template void Simulation<3>::gather_health();
+template const std::vector<WallLoad<Vec<3>>>& Simulation<3>::wall_loads() const;
+template double Simulation<3>::kinetic_energy() const;
+template std::size_t Simulation<3>::active_contacts() const;
+template std::size_t Simulation<3>::listed_pairs() const;
+template double Simulation<3>::max_overlap_ratio() const;
+template std::vector<Vec<3>> Simulation<3>::contact_force_sum() const;
+template std::vector<int> Simulation<3>::coordination_numbers() const;
+
+}  // namespace ibdem

@@ -1,0 +1,55 @@
+#include "ibdem/util/mpi_env.hpp"
+
+#include <mpi.h>
+
+#include <cstdlib>
+
+namespace ibdem {
+
+namespace {
+void finalize() {
+  int done = 0;
+  MPI_Finalized(&done);
+  if (!done) MPI_Finalize();
+}
+}  // namespace
+
+bool mpi_started() {
+  int on = 0;
+  MPI_Initialized(&on);
+  return on != 0;
+}
+
+void ensure_mpi() {
+  if (mpi_started()) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  std::atexit(finalize);
+}
+
+int launched_ranks() {
+  const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const int r = n ? std::atoi(n) : 1;
+  return r > 0 ? r : 1;
+}
+
+int mpi_rank() {
+  if (!mpi_started()) return 0;
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int mpi_ranks() {
+  if (!mpi_started()) return 1;
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+int broadcast(int x) {
+  if (mpi_ranks() > 1) MPI_Bcast(&x, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return x;
+}
+
+}  // namespace ibdem

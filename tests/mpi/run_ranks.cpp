@@ -1,0 +1,123 @@
+// `mpirun -np N ibdem run` (issue 19): the outputs of 2 and 4 ranks against
+// one rank's, and what is refused on more than one rank.
+//
+// tests/mpi/bed_3d.toml: 3,000 spheres of two materials thrown across a box
+// periodic along x onto a sliding floor, 1,500 DEM steps, 108 neighbor-list
+// rebuilds. Tolerances: 1e-9 m on every traced position and the height
+// difference, 1e-9 of the largest floor force on each force row (the
+// issue's 1e-9 m; the ranks sum each particle's forces in another order,
+// a round-off difference; measured: positions equal in the 12 digits the
+// probes print, the floor's instantaneous force, the most sensitive
+// number, 2.0e-10 of its largest on 2 and 4 ranks); the
+// velocity histogram at most one particle in another bin; series.pvd, the
+// frame count, the particle count, the rebuilds and the contacts exactly.
+// Beyond 1,500 steps these grow about 100-fold per 250 steps once the
+// particles land (chaos: docs/scaling.md), which is why the run ends there.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+
+#include "csv_data.hpp"
+#include "ibdem_command.hpp"
+#include "test_files.hpp"
+
+namespace fs = std::filesystem;
+using ibdem::test::num;
+using ibdem::test::read_csv;
+using ibdem::test::slurp;
+
+namespace {
+
+const std::string kBed = std::string(IBDEM_TEST_DATA) + "/mpi/bed_3d.toml";
+
+CommandResult mpirun(int np, const std::string& args) {
+  return run_ibdem_shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + std::string(IBDEM_MPIEXEC) +
+                         " --oversubscribe -np " + std::to_string(np) + " " + IBDEM_BINARY + " " + args);
+}
+
+std::string report_value(const std::string& dir, const std::string& key) {
+  const std::string r = slurp(fs::path(dir) / "report.json");
+  const auto at = r.find("\"" + key + "\": ");
+  REQUIRE(at != std::string::npos);
+  return r.substr(at + key.size() + 4, r.find_first_of(",\n", at) - at - key.size() - 4);
+}
+
+}  // namespace
+
+TEST_CASE("2 and 4 ranks write the probes, frames and report of one rank", "[mpi][run]") {
+  const std::string one = ibdem::test::fresh_dir("mpi_run", "one");
+  const auto r1 = run_ibdem("run " + kBed + " --out " + one + " --quiet --threads 1");
+  INFO(r1.out);
+  REQUIRE(r1.code == 0);
+  for (int np : {2, 4}) {
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", "ranks" + std::to_string(np));
+    const auto r = mpirun(np, "run " + kBed + " --out " + dir + " --quiet --threads 1");
+    INFO(np << " ranks: " << r.out);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find(std::to_string(np) + " MPI ranks, slabs along x") != std::string::npos);
+    CHECK(report_value(dir, "ranks") == std::to_string(np));
+    for (const char* key : {"particles", "neighbor_builds", "active_contacts", "listed_pairs", "frames"})
+      CHECK(report_value(dir, key) == report_value(one, key));
+    CHECK(slurp(fs::path(dir) / "series.pvd") == slurp(fs::path(one) / "series.pvd"));
+
+    const auto ta = read_csv(one + "/probes/tracer.csv"), tb = read_csv(dir + "/probes/tracer.csv");
+    REQUIRE(ta.size() == tb.size());
+    REQUIRE(ta.size() == 13 * 5);
+    double dx = 0;
+    for (std::size_t k = 0; k < ta.size(); ++k) {
+      REQUIRE(ta[k].at("id") == tb[k].at("id"));
+      for (const char* c : {"x", "y", "z"}) dx = std::max(dx, std::abs(num(ta[k], c) - num(tb[k], c)));
+    }
+    const auto la = read_csv(one + "/probes/layers.csv"), lb = read_csv(dir + "/probes/layers.csv");
+    REQUIRE(la.size() == lb.size());
+    for (std::size_t k = 0; k < la.size(); ++k) dx = std::max(dx, std::abs(num(la[k], "dh") - num(lb[k], "dh")));
+    UNSCOPED_INFO(np << " ranks: largest position difference " << dx << " m");
+    CHECK(dx < 1e-9);
+
+    const auto fa = read_csv(one + "/probes/floor.csv"), fb = read_csv(dir + "/probes/floor.csv");
+    REQUIRE(fa.size() == fb.size());
+    double scale = 0, df = 0;
+    for (std::size_t k = 0; k < fa.size(); ++k)
+      for (const char* c : {"force_x", "force_y", "force_z"}) {
+        scale = std::max(scale, std::abs(num(fa[k], c)));
+        df = std::max(df, std::abs(num(fa[k], c) - num(fb[k], c)));
+      }
+    UNSCOPED_INFO(np << " ranks: floor force " << df / scale << " of its largest");
+    CHECK(scale > 0);
+    CHECK(df <= 1e-9 * scale);
+
+    const auto ha = read_csv(one + "/probes/speeds.csv"), hb = read_csv(dir + "/probes/speeds.csv");
+    REQUIRE(ha.size() == hb.size());
+    double moved = 0;
+    for (std::size_t k = 0; k < ha.size(); ++k) moved += std::abs(num(ha[k], "fraction") - num(hb[k], "fraction"));
+    CHECK(moved <= 2.0 / 3000 + 1e-12);  // at most one particle in another bin
+  }
+}
+
+TEST_CASE("on more than one rank, what is not divided yet is refused once, with exit 2", "[mpi][run]") {
+  const std::string gas = std::string(IBDEM_TEST_DATA) + "/restart/restart_2d.toml";
+  const auto g = mpirun(2, "run " + gas + " --out " + ibdem::test::fresh_dir("mpi_run", "gas") + " --quiet");
+  INFO(g.out);
+  CHECK(g.code == 2);
+  CHECK(g.out.find("[gas] is not divided between MPI ranks yet") != std::string::npos);
+  const std::string dir = ibdem::test::fresh_dir("mpi_run", "resume");
+  const auto r = mpirun(2, "run " + kBed + " --out " + dir + " --resume");
+  INFO(r.out);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("--resume on 2 MPI ranks") != std::string::npos);
+  const auto bad = mpirun(2, "run " + kBed + " --out " + dir + " --set dem.time_step=-1");
+  INFO(bad.out);
+  CHECK(bad.code == 2);
+  const std::string msg = "[dem] time_step = -1";
+  const auto first = bad.out.find(msg);
+  CHECK(first != std::string::npos);
+  CHECK(bad.out.find(msg, first + 1) == std::string::npos);  // said by rank 0 only
+  // A domain too short for the slabs: 4 ranks on a box 0.45 x 0.45 mm across gravity.
+  const auto thin = mpirun(4, "run " + kBed + " --out " + ibdem::test::fresh_dir("mpi_run", "thin") +
+                                  " --set domain.upper=[0.00045,0.00045,0.0024] --set particles.0.count=20"
+                                  " --set particles.1.count=10 --set particles.0.insert.upper=[0.00045,0.00045,0.0012]"
+                                  " --set particles.1.insert.upper=[0.00045,0.00045,0.0024] --set probes.0.ids=[0,1]");
+  INFO(thin.out);
+  CHECK(thin.code == 2);
+  CHECK(thin.out.find("too short for 4 slabs") != std::string::npos);
+}
