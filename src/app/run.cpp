@@ -187,8 +187,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
 
   Simulation<D> sim(s, rec.threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed),
                     &g_interrupted);
-  if (ranks > 1) {  // the same set-up on every rank; from here each steps its slab
-    sim.distribute(MPI_COMM_WORLD);
+  if (ranks > 1) {  // every rank set up its slab alike
     sim.gather();
     rec.warnings.push_back("checkpoints are not written on more than one MPI rank yet (issue 19): this run cannot "
                            "be resumed; " + sim.decomposition());

@@ -23,7 +23,6 @@ int worker_dim(const Scene& s, const RunOptions& o) {
   if (broadcast(0) != kRanksGo) return kExitBadInput;  // rank 0 refused the run folder or the options
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
   Simulation<D> sim(s, threads, nullptr, {}, &g_interrupted);
-  sim.distribute(MPI_COMM_WORLD);
   sim.gather();  // frame 0 and the samples at t = 0
   for (;;) {
     if (broadcast(0) == kRanksStop) break;

@@ -45,6 +45,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   } else {
     p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
   }
+  const std::optional<SlabSplit> split = plan_ranks(p, resume);  // under mpirun: this rank's slab
   dt_ = resolve_time_step(s);
   if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
     depth_ = D == 2 ? s.depth.value_or(1.0) : 1.0;
@@ -70,8 +71,17 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
   if (resume) depth_ = resume->scalar("run/slab_depth");  // as summed in the first run's particle order
   for (auto& b : bodies_) b.set_slab_depth(depth_);
-  dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), g,
-                                        s.dem, run);
+  dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), g, s.dem, run,
+                                        split ? MPI_COMM_WORLD : MPI_COMM_NULL, split ? &*split : nullptr);
+  if (split) {  // the decomposition as it came out: particles and ghosts per rank
+    std::vector<std::uint64_t> counts(2 * ranks_);
+    const std::uint64_t mine[2] = {dem_->owned(), dem_->particles().size() - dem_->owned()};
+    MPI_Allgather(mine, 2, MPI_UINT64_T, counts.data(), 2, MPI_UINT64_T, MPI_COMM_WORLD);
+    std::ostringstream d;
+    d << " m; particles (+ ghosts)";
+    for (int r = 0; r < ranks_; ++r) d << " " << counts[2 * r] << " (+" << counts[2 * r + 1] << ")";
+    decomposition_ += d.str();
+  }
   if (!bodies_.empty()) dem_->attach_bodies(&bodies_, frame_);
   if (resume) {
     dem_->load_state(*resume);
@@ -312,7 +322,8 @@ int Simulation<D>::advance() {
 
 template <int D>
 void Simulation<D>::check_interrupt(const char* phase, std::uint64_t steps) const {
-  if (!interrupt_ || !interrupt_->load(std::memory_order_relaxed)) return;
+  const bool mine = interrupt_ && interrupt_->load(std::memory_order_relaxed);
+  if (ranks_ > 1 ? all_max(mine ? 1.0 : 0.0) == 0.0 : !mine) return;  // on several ranks all stop at one step
   std::ostringstream m;
   m << "interrupted while " << phase << " (" << steps * dt_ << " s of it simulated, before t = 0): nothing of the "
     << "set-up is kept; run again to start it anew (once done, it is kept as the t = 0 checkpoint)";
@@ -345,8 +356,8 @@ void Simulation<D>::settle(const SettleReport& report) {
     ++n;
     if (n % check_every == 0) {
       double v2 = 0;
-      for (const auto& v : p.v) v2 += dot(v, v);
-      const double rms = std::sqrt(v2 / p.size());
+      for (std::size_t i = 0; i < dem_->owned(); ++i) v2 += dot(p.v[i], p.v[i]);
+      const double rms = std::sqrt(all_sum(v2) / all_sum(static_cast<double>(dem_->owned())));
       if (report) report(n * dt_, rms);
       if (n * dt_ >= t_min && rms < s_.dem.settle_speed) {
         setup_.settled = true;
@@ -367,17 +378,26 @@ void Simulation<D>::settle(const SettleReport& report) {
 template <int D>
 void Simulation<D>::relax_overlaps() {
   constexpr double kDone = 1e-3;  // overlap / smaller radius: stores ~1e-5 of the energy at 1e-2
-  setup_.overlap_initial = setup_.overlap_relaxed = dem_->max_overlap_ratio();
+  setup_.overlap_initial = setup_.overlap_relaxed = all_max(dem_->max_overlap_ratio());
   if (setup_.overlap_initial <= kDone) return;
   auto& p = dem_->particles();
-  std::vector<Vec<D>> v0(p.size());
-  std::vector<Spin<D>> w0(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // The velocities to restore, by id (on several ranks every rank keeps
+  // them all: its particles change while they are pushed apart).
+  const std::size_t n_all = static_cast<std::size_t>(all_sum(static_cast<double>(dem_->owned())));
+  std::vector<Vec<D>> v0(n_all);
+  std::vector<Spin<D>> w0(n_all);
+  for (std::size_t i = 0; i < dem_->owned(); ++i) {
     v0[p.id[i]] = p.v[i];
     w0[p.id[i]] = p.w[i];
   }
+  if (ranks_ > 1) {
+    MPI_Allreduce(MPI_IN_PLACE, v0.data(), static_cast<int>(v0.size() * D), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, w0.data(), static_cast<int>(w0.size() * sizeof(Spin<D>) / sizeof(double)), MPI_DOUBLE,
+                  MPI_SUM, MPI_COMM_WORLD);
+  }
   double rmin = 1e300;
   for (double r : p.radius) rmin = std::min(rmin, r);
+  rmin = -all_max(-rmin);
   const double vcap = 1e-3 * rmin / dt_;
   const double limit = dem_->max_overlap();
   dem_->set_max_overlap(1e300);  // the start is known to overlap
@@ -386,11 +406,11 @@ void Simulation<D>::relax_overlaps() {
   for (auto& w : p.w) w = spin_zero<D>();
   const std::uint64_t max_steps = static_cast<std::uint64_t>(s_.dem.settle_max_time / dt_);
   std::uint64_t n = 0;
-  while (n < max_steps && dem_->max_overlap_ratio() > kDone) {
+  while (n < max_steps && all_max(dem_->max_overlap_ratio()) > kDone) {
     check_interrupt("pushing overlapping particles apart", n);
     dem_->step();
     ++n;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < dem_->owned(); ++i) {
       const double s = norm(p.v[i]);
       if (s > vcap) p.v[i] *= vcap / s;
       if constexpr (D == 2) {
@@ -402,14 +422,14 @@ void Simulation<D>::relax_overlaps() {
     }
   }
   setup_.relax_steps = n;
-  setup_.overlap_relaxed = dem_->max_overlap_ratio();
+  setup_.overlap_relaxed = all_max(dem_->max_overlap_ratio());
   dem_->set_max_overlap(limit);
   if (setup_.overlap_relaxed > limit)
     throw InputError(s_.file + ": particles start overlapping by up to " + std::to_string(setup_.overlap_initial) +
                      " of the smaller radius, and " + std::to_string(n) + " relaxation steps ([dem] settle_max_time) left " +
                      std::to_string(setup_.overlap_relaxed) + ", above [dem] max_overlap = " + std::to_string(limit) +
                      "; spread the particles of the [[particles]] file apart");
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < dem_->owned(); ++i) {
     p.v[i] = v0[p.id[i]];
     p.w[i] = w0[p.id[i]];
   }
@@ -423,10 +443,12 @@ void Simulation<D>::assign_bands() {
   auto& p = dem_->particles();
   const int vert = s_.vertical_axis();
   double lo = 1e300, hi = -1e300;
-  for (const auto& x : p.x) {
-    lo = std::min(lo, x[vert]);
-    hi = std::max(hi, x[vert]);
+  for (std::size_t i = 0; i < dem_->owned(); ++i) {
+    lo = std::min(lo, p.x[i][vert]);
+    hi = std::max(hi, p.x[i][vert]);
   }
+  lo = -all_max(-lo);
+  hi = all_max(hi);
   const int nb = s_.render.bands;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double f = hi > lo ? (p.x[i][vert] - lo) / (hi - lo) : 0.0;

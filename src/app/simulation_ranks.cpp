@@ -7,25 +7,25 @@
 #include "ibdem/app/simulation.hpp"
 #include "ibdem/parallel/slab_split.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/mpi_env.hpp"
 
 namespace ibdem {
 
 template <int D>
-void Simulation<D>::distribute(MPI_Comm comm) {
-  int n = 1;
-  MPI_Comm_size(comm, &n);
-  if (n == 1) return;
+std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const StateReader* resume) {
+  const int n = mpi_ranks();
+  if (n == 1) return std::nullopt;
   const std::string why = " is not divided between MPI ranks yet (issue 19): run this scene on one rank";
-  if (!dem_) throw InputError(s_.file + ": a scene of the gas alone" + why);
-  if (gas_) throw InputError(s_.file + ": [gas]" + why);
+  if (s_.species.empty()) throw InputError(s_.file + ": a scene of the gas alone" + why);
+  if (s_.gas) throw InputError(s_.file + ": [gas]" + why);
   if (!bodies_.empty()) throw InputError(s_.file + ": [[bodies]]" + why);
+  if (resume) throw InputError(s_.file + ": --resume" + why);
   Box box;
   box.lower = s_.lower;
   box.upper = s_.upper;
   box.periodic = s_.periodic;
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s_.gravity[k];
-  const Particles<D>& p = dem_->particles();
   double rmin = 1e300, rmax = 0;
   for (double r : p.radius) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
   const double ghost = 2 * rmax + s_.dem.skin * rmin;  // the pair cut-off of the neighbor list
@@ -36,18 +36,23 @@ void Simulation<D>::distribute(MPI_Comm comm) {
   } catch (const InputError& e) {
     throw InputError(s_.file + ": " + e.what());
   }
-  dem_->distribute(comm, split);
   ranks_ = n;
-  std::vector<std::uint64_t> counts(n);
-  const std::uint64_t mine = dem_->owned();
-  MPI_Allgather(&mine, 1, MPI_UINT64_T, counts.data(), 1, MPI_UINT64_T, comm);
   std::ostringstream d;
   d << n << " MPI ranks, slabs along " << "xyz"[axis] << " cut at equal particle counts (each at least "
     << 2 * ghost << " m): cuts";
   for (double c : split.cut) d << " " << c;
-  d << " m; particles";
-  for (auto c : counts) d << " " << c;
-  decomposition_ = d.str();
+  decomposition_ = d.str();  // the counts follow once the DEM has its slabs (ranks_counts)
+  return split;
+}
+
+template <int D>
+double Simulation<D>::all_max(double x) const {
+  return ranks_ > 1 ? dem_->halo()->max(x) : x;
+}
+
+template <int D>
+double Simulation<D>::all_sum(double x) const {
+  return ranks_ > 1 ? dem_->halo()->sum(x) : x;
 }
 
 template <int D>
@@ -132,7 +137,9 @@ std::vector<int> Simulation<D>::coordination_numbers() const {
   return z;
 }
 
-template void Simulation<2>::distribute(MPI_Comm);
+template std::optional<SlabSplit> Simulation<2>::plan_ranks(const Particles<2>&, const StateReader*);
+template double Simulation<2>::all_max(double) const;
+template double Simulation<2>::all_sum(double) const;
 template void Simulation<2>::gather();
 template void Simulation<2>::gather_health();
 template const std::vector<WallLoad<Vec<2>>>& Simulation<2>::wall_loads() const;
@@ -142,7 +149,9 @@ template std::size_t Simulation<2>::listed_pairs() const;
 template double Simulation<2>::max_overlap_ratio() const;
 template std::vector<Vec<2>> Simulation<2>::contact_force_sum() const;
 template std::vector<int> Simulation<2>::coordination_numbers() const;
-template void Simulation<3>::distribute(MPI_Comm);
+template std::optional<SlabSplit> Simulation<3>::plan_ranks(const Particles<3>&, const StateReader*);
+template double Simulation<3>::all_max(double) const;
+template double Simulation<3>::all_sum(double) const;
 template void Simulation<3>::gather();
 template void Simulation<3>::gather_health();
 template const std::vector<WallLoad<Vec<3>>>& Simulation<3>::wall_loads() const;

@@ -27,13 +27,20 @@ double seconds_since(Clock::time_point t0) {
 
 template <int D>
 DemSolver<D>::DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-                        Vec<D> gravity, const DemSettings& settings, DemRun run)
+                        Vec<D> gravity, const DemSettings& settings, DemRun run, MPI_Comm comm,
+                        const SlabSplit* split)
     : p_(std::move(particles)), mat_(std::move(materials)), box_(box), walls_(std::move(walls)),
       g_(gravity), s_(settings), run_(run), max_overlap_limit_(settings.max_overlap) {
   rolling_ = mat_.any_rolling();
-  double rmax = 0;
-  for (double r : p_.radius) rmax = std::max(rmax, r);
-  nl_.configure(box_, rmax, run_.skin, p_.size());
+  int ranks = 1;
+  if (split) MPI_Comm_size(comm, &ranks);
+  if (ranks > 1) {
+    take_slab(comm, *split);
+  } else {
+    double rmax = 0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    nl_.configure(box_, rmax, run_.skin, p_.size());
+  }
   walls_c_.resize(walls_.size());
   for (auto& w : walls_c_) w.assign(p_.size(), rolling_);
   wall_loads_.assign(walls_.size(), {});
@@ -131,25 +138,33 @@ void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
 }
 
 template <int D>
-void DemSolver<D>::distribute(MPI_Comm comm, const SlabSplit& split) {
-  int size = 1;
-  MPI_Comm_size(comm, &size);
-  if (size == 1) return;
+void DemSolver<D>::take_slab(MPI_Comm comm, const SlabSplit& split) {
   if (bodies_) throw InputError("bodies are not yet divided between MPI ranks: run a scene with [[bodies]] on one rank");
   if (!f_ext_.empty()) throw InputError("gas drag is not yet divided between MPI ranks: run a scene with [gas] on one rank");
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
   n_total_ = p_.size();
   halo_ = std::make_unique<ParticleHalo<D>>(comm, split, 2 * rmax + run_.skin);
-  const std::vector<std::uint32_t> own = halo_->owned_of(p_);
-  p_.permute(own);
-  p_.resize(own.size());
-  n_own_ = own.size();
-  // A fresh start on the slab: as the constructor's, no history yet.
-  for (auto& w : walls_c_) w.assign(n_own_, rolling_);
+  p_.keep(halo_->owned_of(p_));  // the whole set's memory goes back
+  n_own_ = p_.size();
   nl_ = NeighborList<D>();
   nl_.configure(halo_->local_box(box_, run_.skin), rmax, run_.skin, 2 * n_own_);
+}
+
+template <int D>
+void DemSolver<D>::distribute(MPI_Comm comm, const SlabSplit& split) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  if (size == 1) return;
+  take_slab(comm, split);
+  // A fresh start on the slab: as the constructor's, no history yet.
+  for (auto& w : walls_c_) {
+    w = {};
+    w.assign(n_own_, rolling_);
+  }
   pairs_ = {};
+  for (auto& sc : scratch_) sc.deferred = {};
+  index_of_id_ = {};
   rebuild();
   compute_forces();
 }

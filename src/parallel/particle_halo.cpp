@@ -265,37 +265,46 @@ void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, c
   for (std::size_t k = 0; k < n_own * width; ++k) put(mine, extra[k]);
   std::size_t row = width * sizeof(double);
   Particles<D>::for_each_field(p, [&](const ParticleField&, const auto& f) { row += sizeof(f[0]); });
-  const int ranks = split_.ranks;
-  int size = static_cast<int>(mine.size());
-  std::vector<int> sizes(rank_ == 0 ? ranks : 0), starts(rank_ == 0 ? ranks + 1 : 0, 0);
-  MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm_);
-  std::vector<char> bytes;
-  if (rank_ == 0) {
-    for (int r = 0; r < ranks; ++r) starts[r + 1] = starts[r] + sizes[r];
-    bytes.resize(starts[ranks]);
+  const std::uint64_t n_mine = n_own;
+  std::uint64_t total = 0;
+  MPI_Reduce(&n_mine, &total, 1, MPI_UINT64_T, MPI_SUM, 0, comm_);
+  if (rank_ != 0) {  // one message to rank 0, which takes them one rank at a time
+    MPI_Send(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, 0, 70, comm_);
+    all = Particles<D>();
+    all_extra.clear();
+    return;
   }
-  MPI_Gatherv(mine.data(), size, MPI_BYTE, bytes.data(), sizes.data(), starts.data(), MPI_BYTE, 0, comm_);
-  all = Particles<D>();
-  all_extra.clear();
-  if (rank_ != 0) return;
-  std::vector<double> extra_in;
-  for (int r = 0; r < ranks; ++r) {
-    const char* at = bytes.data() + starts[r];
-    const std::size_t n = sizes[r] / row;
-    unpack_rows(all, n, {}, at);
-    for (std::size_t k = 0; k < n * width; ++k) {
-      double v = 0;
-      take(at, v);
-      extra_in.push_back(v);
+  all.resize(total);
+  all_extra.assign(total * width, 0.0);
+  // Each rank's rows straight to the place of their id (row k = id k):
+  // no second copy of the whole set.
+  std::vector<char> buf;
+  for (int r = 0; r < split_.ranks; ++r) {
+    if (r > 0) {
+      MPI_Status st;
+      MPI_Probe(r, 70, comm_, &st);
+      int size = 0;
+      MPI_Get_count(&st, MPI_BYTE, &size);
+      buf.resize(size);
+      MPI_Recv(buf.data(), size, MPI_BYTE, r, 70, comm_, MPI_STATUS_IGNORE);
     }
+    const std::vector<char>& b = r == 0 ? mine : buf;
+    const std::size_t n = b.size() / row;
+    // The fields are packed one after the other (pack_rows); ids come last.
+    std::size_t id_at = 0, field_at = 0;
+    Particles<D>::for_each_field(all, [&](const ParticleField& f, const auto& a) {
+      if (std::strcmp(f.name, "id") == 0) id_at = field_at;
+      field_at += n * sizeof(a[0]);
+    });
+    std::vector<std::int64_t> ids(n);
+    std::memcpy(ids.data(), b.data() + id_at, n * sizeof(std::int64_t));
+    const char* at = b.data();
+    Particles<D>::for_each_field(all, [&](const ParticleField&, auto& a) {
+      for (std::size_t k = 0; k < n; ++k) take(at, a[ids[k]]);
+    });
+    for (std::size_t k = 0; k < n; ++k)
+      for (int c = 0; c < width; ++c) take(at, all_extra[ids[k] * width + c]);
   }
-  // Into id order: row k of the result holds the particle of id k.
-  std::vector<std::uint32_t> order(all.size());
-  for (std::uint32_t k = 0; k < all.size(); ++k) order[all.id[k]] = k;
-  all.permute(order);
-  all_extra.resize(extra_in.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (int c = 0; c < width; ++c) all_extra[k * width + c] = extra_in[order[k] * width + c];
 }
 
 template <int D>

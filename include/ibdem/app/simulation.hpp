@@ -19,6 +19,7 @@
 #include "ibdem/dem/dem_solver.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
+#include "ibdem/parallel/slab_split.hpp"
 #include "ibdem/probes/probe.hpp"
 #include "ibdem/scene/scene.hpp"
 #include "ibdem/util/state_archive.hpp"
@@ -83,11 +84,12 @@ class Simulation {
     return ranks_ > 1 ? gathered_ : dem_ ? dem_->particles() : no_particles_;
   }
 
-  // MPI ranks (issue 19; simulation_ranks.cpp). Every rank set the scene up
-  // alike; from here each steps the particles of its slab. A scene with gas
-  // or bodies, or without particles, is refused (InputError) on more than
-  // one rank: not divided yet. One rank in `comm`: nothing changes.
-  void distribute(MPI_Comm comm);
+  // MPI ranks (issue 19; simulation_ranks.cpp). Under mpirun every rank
+  // makes the same particles and keeps those of its slab of the domain
+  // before the DEM is built; relaxing overlaps, settling and the steps
+  // then run divided. A scene with gas or bodies, or without particles, or
+  // a resumed one, is refused (InputError) on more than one rank: not
+  // divided yet.
   int ranks() const { return ranks_; }
   // Collective: the particles, the walls' loads and the DEM's health from
   // every rank onto rank 0, for the outputs (probes, frames, report).
@@ -165,6 +167,11 @@ class Simulation {
   double gathered_ke_ = 0, gathered_overlap_ = 0;
   std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0;
   std::string decomposition_;
+  // The slabs of this run's ranks (none on one rank); refuses what is not divided yet.
+  std::optional<SlabSplit> plan_ranks(const Particles<D>& p, const StateReader* resume);
+  // This rank's value, or every rank's largest or sum (one rank: itself).
+  double all_max(double x) const;
+  double all_sum(double x) const;
 };
 
 // The gas grid of a scene (2-D: slab depth = [domain] depth, or the mean

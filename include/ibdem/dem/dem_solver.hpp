@@ -37,8 +37,11 @@ struct Partner {
 template <int D>
 class DemSolver {
  public:
+  // With `split` (MPI, issue 19): every rank passes the same full set of
+  // particles and keeps only those of its slab (distribute() below).
   DemSolver(Particles<D> particles, MaterialTable materials, Box box, std::vector<FlatWall> walls,
-            Vec<D> gravity, const DemSettings& settings, DemRun run);
+            Vec<D> gravity, const DemSettings& settings, DemRun run, MPI_Comm comm = MPI_COMM_NULL,
+            const SlabSplit* split = nullptr);
 
   // One velocity-Verlet step of dt.
   void step();
@@ -161,6 +164,9 @@ class DemSolver {
   void migrate(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
                const ContactStore<D>& old, std::vector<PairRecord<D>>& arrived);
   void apply_records(const std::vector<PairRecord<D>>& records);
+  // Keeps this rank's particles of the full set and sets up the halo and
+  // the neighbor list of its slab (no list built yet).
+  void take_slab(MPI_Comm comm, const SlabSplit& split);
   std::vector<std::uint32_t> split_;  // thread t owns [split_[t], split_[t + 1])
   struct Deferred {
     std::uint32_t j;

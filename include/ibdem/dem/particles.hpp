@@ -4,6 +4,7 @@
 // for_each_field is the one list of the fields: resizing, sorting,
 // checkpoints and frames all walk it.
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "ibdem/util/vec.hpp"
@@ -59,6 +60,16 @@ struct Particles {
     radius.push_back(r); mass.push_back(m); inv_mass.push_back(1.0 / m);
     inv_inertia.push_back(1.0 / (0.4 * m * r * r));
     material.push_back(mat); band.push_back(0); id.push_back(pid);
+  }
+
+  // Keeps the rows `rows` (in that order) and nothing else, every field
+  // reallocated at its new size.
+  void keep(const std::vector<std::uint32_t>& rows) {
+    for_each_field(*this, [&](const ParticleField&, auto& a) {
+      std::decay_t<decltype(a)> b(rows.size());
+      for (std::size_t k = 0; k < rows.size(); ++k) b[k] = a[rows[k]];
+      a.swap(b);
+    });
   }
 
   // Reorders every field: new index k holds old index order[k].
