@@ -170,9 +170,6 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   res.out_dir = o.out_dir.empty() ? (fs::path("runs") / s.name).string() : o.out_dir;
   std::unique_ptr<CheckpointReader> resume;
   try {
-    if (ranks > 1 && o.resume)
-      throw InputError("--resume on " + std::to_string(ranks) + " MPI ranks: checkpoints are not written on more "
-                       "than one rank yet (issue 19), so there is none to continue from this way; resume on one rank");
     prepare_run_folder(res.out_dir, o.resume, o.overwrite);
     std::ofstream(fs::path(res.out_dir) / "scene.resolved.toml") << s.resolved_toml;
     if (o.resume) {
@@ -188,9 +185,7 @@ RunResult run_dim(const Scene& s, const RunOptions& o) {
   Simulation<D> sim(s, rec.threads, resume.get(), settle_progress(s.dem.settle_max_time, s.dem.settle_speed),
                     &g_interrupted);
   if (ranks > 1) {  // every rank set up its slab alike
-    sim.gather();
-    rec.warnings.push_back("checkpoints are not written on more than one MPI rank yet (issue 19): this run cannot "
-                           "be resumed; " + sim.decomposition());
+    sim.gather(true);
   }
   try {
     return run_loop(s, o, sim, rec, res, std::move(resume), wall0);
@@ -229,10 +224,10 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
   rec.step = rec.step0 = sim.steps();
   {
     out.flush();  // the probe files as they stand, for the plan's estimate of their size
-    RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
-    if (ranks > 1) plan.checkpoints = 0;  // not yet on more than one rank
+    const RunPlan plan = run_plan(s, sim, out, res.out_dir, dt, rec.step0, n_steps);
     for (auto& w : output_warnings(s, plan)) rec.warnings.push_back(std::move(w));
     print_run_header(std::cout, s, res.out_dir, plan, rec.warnings);
+    if (ranks > 1) std::cout << "  " << sim.decomposition() << "\n" << std::flush;
   }
   const auto loop0 = Clock::now();
   Progress progress(end_time, o.quiet);
@@ -280,9 +275,13 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
       }
       const double t = static_cast<double>(rec.step) * dt;
       if (ranks > 1) {
-        const int next = out.due(t) ? kRanksGather : progress.looks(rec.step) ? kRanksHealth : kRanksNothing;
+        const int due = out.due(t, rec.step < n_steps);
+        const int next = due == 2   ? kRanksCheckpoint
+                         : due == 1 ? kRanksGather
+                         : progress.looks(rec.step) ? kRanksHealth
+                                                    : kRanksNothing;
         broadcast(next);
-        if (next == kRanksGather) sim.gather();
+        if (next == kRanksGather || next == kRanksCheckpoint) sim.gather(next == kRanksCheckpoint);
         else if (next == kRanksHealth) sim.gather_health();
       }
       out.after_step(t, rec.step < n_steps);
@@ -301,7 +300,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
     rec.message = "the run failed at t = " + Json::number(static_cast<double>(rec.step) * dt) + " s: " + e.what();
   }
   if (others_waiting) broadcast(kRanksStop);
-  if (ranks > 1) sim.gather();  // the state at the stop, for finish() and the report
+  if (ranks > 1) sim.gather(true);  // the state at the stop, for its checkpoint, finish() and the report
   const double sim_time = static_cast<double>(rec.step) * dt;
   rec.loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
   progress.done(sim_time, rec.step, sim.particles().size());

@@ -105,12 +105,14 @@ void RunOutputs<D>::write_frame(double t) {
 }
 
 template <int D>
-bool RunOutputs<D>::due(double t) const {
+int RunOutputs<D>::due(double t, bool more) const {
+  const double iv = s_.output.checkpoint_interval;
+  if (iv > 0 && more && t >= next_ckpt_ - half_step_) return 2;  // as after_step decides
   for (std::size_t k = 0; k < probes_.size(); ++k) {
-    const double iv = probes_[k]->spec().interval;
-    if (iv == 0 || t >= next_sample_[k] - half_step_) return true;
+    const double piv = probes_[k]->spec().interval;
+    if (piv == 0 || t >= next_sample_[k] - half_step_) return 1;
   }
-  return frames_ && t >= next_frame_ - half_step_;
+  return frames_ && t >= next_frame_ - half_step_ ? 1 : 0;
 }
 
 template <int D>
@@ -132,7 +134,6 @@ void RunOutputs<D>::after_step(double t, bool more) {
 
 template <int D>
 void RunOutputs<D>::checkpoint(double t) {
-  if (sim_.ranks() > 1) return;  // not yet on more than one rank (issue 19; the run warns at its start)
   const auto t0 = Clock::now();
   CheckpointWriter w(ckpt_path_);
   w.write_text("run/scene", s_.resolved_toml);

@@ -6,9 +6,12 @@
 #include <omp.h>
 
 #include <atomic>
+#include <filesystem>
+#include <memory>
 #include <iostream>
 
 #include "ibdem/app/simulation.hpp"
+#include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/util/error.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
@@ -22,8 +25,14 @@ template <int D>
 int worker_dim(const Scene& s, const RunOptions& o) {
   if (broadcast(0) != kRanksGo) return kExitBadInput;  // rank 0 refused the run folder or the options
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
-  Simulation<D> sim(s, threads, nullptr, {}, &g_interrupted);
-  sim.gather();  // frame 0 and the samples at t = 0
+  std::unique_ptr<CheckpointReader> resume;  // rank 0 has checked it belongs to this scene
+  if (o.resume) {
+    const std::string dir = o.out_dir.empty() ? (std::filesystem::path("runs") / s.name).string() : o.out_dir;
+    resume = std::make_unique<CheckpointReader>((std::filesystem::path(dir) / "checkpoint.h5").string());
+  }
+  Simulation<D> sim(s, threads, resume.get(), {}, &g_interrupted);
+  resume.reset();
+  sim.gather(true);  // frame 0, the samples at t = 0, a checkpoint of the settled bed
   for (;;) {
     if (broadcast(0) == kRanksStop) break;
     try {
@@ -33,10 +42,10 @@ int worker_dim(const Scene& s, const RunOptions& o) {
       break;
     }
     const int next = broadcast(0);
-    if (next == kRanksGather) sim.gather();
+    if (next == kRanksGather || next == kRanksCheckpoint) sim.gather(next == kRanksCheckpoint);
     else if (next == kRanksHealth) sim.gather_health();
   }
-  sim.gather();  // rank 0's last samples and report
+  sim.gather(true);  // rank 0's last samples, checkpoint and report
   return broadcast(0);
 }
 

@@ -120,7 +120,8 @@ void Simulation<D>::save_state(StateWriter& w) const {
                                                static_cast<double>(g.linear_iterations),
                                                static_cast<double>(g.max_simple_iterations), g.max_residual, g.max_cfl});
   w.scalar("run/gas_viscous_iterations", static_cast<double>(g.viscous_iterations));
-  if (dem_) dem_->save_state(w);
+  if (dem_ && ranks_ > 1) save_dem_gathered(w);
+  else if (dem_) dem_->save_state(w);
   for (const auto& b : bodies_) b.save_state(w, "bodies/" + b.name() + "/");
   if (gas_) gas_->save_state(w);
 }

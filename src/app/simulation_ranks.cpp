@@ -12,14 +12,13 @@
 namespace ibdem {
 
 template <int D>
-std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const StateReader* resume) {
+std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const StateReader*) {
   const int n = mpi_ranks();
   if (n == 1) return std::nullopt;
   const std::string why = " is not divided between MPI ranks yet (issue 19): run this scene on one rank";
   if (s_.species.empty()) throw InputError(s_.file + ": a scene of the gas alone" + why);
   if (s_.gas) throw InputError(s_.file + ": [gas]" + why);
   if (!bodies_.empty()) throw InputError(s_.file + ": [[bodies]]" + why);
-  if (resume) throw InputError(s_.file + ": --resume" + why);
   Box box;
   box.lower = s_.lower;
   box.upper = s_.upper;
@@ -41,7 +40,7 @@ std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const 
   d << n << " MPI ranks, slabs along " << "xyz"[axis] << " cut at equal particle counts (each at least "
     << 2 * ghost << " m): cuts";
   for (double c : split.cut) d << " " << c;
-  decomposition_ = d.str();  // the counts follow once the DEM has its slabs (ranks_counts)
+  decomposition_ = d.str();  // the counts follow once the DEM has its slabs (simulation.cpp)
   return split;
 }
 
@@ -56,26 +55,46 @@ double Simulation<D>::all_sum(double x) const {
 }
 
 template <int D>
-void Simulation<D>::gather() {
+void Simulation<D>::gather(bool checkpoint) {
   if (ranks_ == 1) return;
   const DemSolver<D>& dem = *dem_;
   const std::size_t n = dem.owned();
-  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  const int wf = s_.output.contact_force ? D : 0, wz = s_.output.coordination_number ? 1 : 0;
+  const int ww = checkpoint ? dem.checkpoint_row_width() : 0;
+  const int width = wf + wz + ww;
   std::vector<double> extra;
   extra.reserve(n * width);
   if (width > 0) {
     std::vector<Vec<D>> fc;
     std::vector<int> z;
-    if (s_.output.contact_force) fc = dem.contact_force_sum();
-    if (s_.output.coordination_number) z = dem.coordination_numbers();
+    std::vector<double> walls;
+    if (wf) fc = dem.contact_force_sum();
+    if (wz) z = dem.coordination_numbers();
+    if (ww) dem.append_checkpoint_rows(walls);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!fc.empty())
+      if (wf)
         for (int k = 0; k < D; ++k) extra.push_back(fc[i][k]);
-      if (!z.empty()) extra.push_back(z[i]);
+      if (wz) extra.push_back(z[i]);
+      if (ww) extra.insert(extra.end(), walls.begin() + i * ww, walls.begin() + (i + 1) * ww);
     }
   }
   const ParticleHalo<D>& halo = *dem.halo();
   halo.gather_to_root(dem.particles(), n, extra, width, gathered_, gathered_extra_);
+  gathered_width_ = width;
+  gathered_walls_at_ = wf + wz;
+  gathered_walls_width_ = ww;
+  gathered_springs_ = checkpoint;
+  gathered_records_.clear();
+  if (checkpoint) {  // the pair springs, each pair once, onto rank 0
+    const std::vector<PairRecord<D>> mine = dem.pair_records();
+    const int bytes = static_cast<int>(mine.size() * sizeof(PairRecord<D>));
+    std::vector<int> sizes(ranks_), starts(ranks_ + 1, 0);
+    MPI_Gather(&bytes, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, halo.comm());
+    for (int r = 0; r < ranks_; ++r) starts[r + 1] = starts[r] + sizes[r];
+    if (halo.rank() == 0) gathered_records_.resize(starts[ranks_] / sizeof(PairRecord<D>));
+    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, gathered_records_.data(), sizes.data(), starts.data(), MPI_BYTE, 0,
+                halo.comm());
+  }
   gathered_loads_ = dem.total_wall_loads();
   gather_health();
 }
@@ -89,6 +108,19 @@ void Simulation<D>::gather_health() {
   gathered_overlap_ = halo.max(dem.max_overlap_ratio());
   gathered_contacts_ = halo.sum(static_cast<std::uint64_t>(dem.active_contacts()));
   gathered_pairs_ = halo.sum(static_cast<std::uint64_t>(dem.listed_pairs()));
+}
+
+template <int D>
+void Simulation<D>::save_dem_gathered(StateWriter& w) const {
+  if (!gathered_springs_) throw RunError("a checkpoint on several ranks needs the springs gathered first (a bug)");
+  const std::size_t n = gathered_.size(), ww = static_cast<std::size_t>(gathered_walls_width_);
+  std::vector<double> rows;
+  rows.reserve(n * ww);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* at = gathered_extra_.data() + i * gathered_width_ + gathered_walls_at_;
+    rows.insert(rows.end(), at, at + ww);
+  }
+  dem_->save_gathered(w, gathered_, rows, gathered_records_, gathered_loads_);
 }
 
 template <int D>
@@ -119,7 +151,7 @@ double Simulation<D>::max_overlap_ratio() const {
 template <int D>
 std::vector<Vec<D>> Simulation<D>::contact_force_sum() const {
   if (ranks_ == 1) return dem_->contact_force_sum();
-  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  const int width = gathered_width_;
   std::vector<Vec<D>> f(gathered_.size(), Vec<D>::zero());
   if (!s_.output.contact_force) return f;
   for (std::size_t i = 0; i < f.size(); ++i)
@@ -130,18 +162,19 @@ std::vector<Vec<D>> Simulation<D>::contact_force_sum() const {
 template <int D>
 std::vector<int> Simulation<D>::coordination_numbers() const {
   if (ranks_ == 1) return dem_->coordination_numbers();
-  const int width = (s_.output.contact_force ? D : 0) + (s_.output.coordination_number ? 1 : 0);
+  const int width = gathered_width_, at = gathered_walls_at_ - 1;  // the column before the wall springs
   std::vector<int> z(gathered_.size(), 0);
   if (!s_.output.coordination_number) return z;
-  for (std::size_t i = 0; i < z.size(); ++i) z[i] = static_cast<int>(gathered_extra_[i * width + width - 1]);
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = static_cast<int>(gathered_extra_[i * width + at]);
   return z;
 }
 
 template std::optional<SlabSplit> Simulation<2>::plan_ranks(const Particles<2>&, const StateReader*);
 template double Simulation<2>::all_max(double) const;
 template double Simulation<2>::all_sum(double) const;
-template void Simulation<2>::gather();
+template void Simulation<2>::gather(bool);
 template void Simulation<2>::gather_health();
+template void Simulation<2>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<2>>>& Simulation<2>::wall_loads() const;
 template double Simulation<2>::kinetic_energy() const;
 template std::size_t Simulation<2>::active_contacts() const;
@@ -152,8 +185,9 @@ template std::vector<int> Simulation<2>::coordination_numbers() const;
 template std::optional<SlabSplit> Simulation<3>::plan_ranks(const Particles<3>&, const StateReader*);
 template double Simulation<3>::all_max(double) const;
 template double Simulation<3>::all_sum(double) const;
-template void Simulation<3>::gather();
+template void Simulation<3>::gather(bool);
 template void Simulation<3>::gather_health();
+template void Simulation<3>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<3>>>& Simulation<3>::wall_loads() const;
 template double Simulation<3>::kinetic_energy() const;
 template std::size_t Simulation<3>::active_contacts() const;

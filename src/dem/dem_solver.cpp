@@ -83,7 +83,9 @@ void DemSolver<D>::rebuild() {
   for (std::size_t i = 0; i < p_.size(); ++i) index_of_id_[p_.id[i]] = static_cast<std::uint32_t>(i);
   pairs_.assign(nl_.pair_count(), rolling_);
   if (!old_offset.empty()) transfer_history(old_offset, old_partner, old, old_id);
-  if (halo_) apply_records(arrived);
+  apply_records(arrived);
+  apply_records(pending_);
+  pending_.clear();
   find_body_candidates();
   split_work();
   tm_.neighbor += seconds_since(t0);
@@ -118,8 +120,9 @@ void DemSolver<D>::migrate(const std::vector<std::uint32_t>& old_offset, const s
 // Pair histories that came with migrating particles, into the new list.
 template <int D>
 void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
+  const std::size_t n_own = owned();
   auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
-    if (a >= n_own_) return -1;  // ghosts list nothing
+    if (a >= n_own) return -1;  // ghosts list nothing
     for (std::uint32_t k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k)
       if (nl_.partner[k] == b) return k;
     return -1;

@@ -2,6 +2,7 @@
 // Everything that decides the next step is stored as it is in memory, so a
 // resumed run takes the same neighbor-list rebuilds and sums the forces in
 // the same order: bit-identical with the same thread count.
+#include <cstring>
 #include <string>
 
 #include "ibdem/dem/dem_solver.hpp"
@@ -22,6 +23,18 @@ void load_store(const StateReader& r, const std::string& at, ContactStore<D>& c,
   r.array(at + "history", c.hist, n);
   c.roll.clear();
   if (rolling) r.array(at + "rolling", c.roll, n);
+}
+
+// The walls' force and impulse (the wall probe's accumulators).
+template <typename V>
+void save_wall_loads(StateWriter& w, const std::vector<WallLoad<V>>& loads) {
+  std::vector<V> wf, wi;
+  for (const auto& l : loads) {
+    wf.push_back(l.force);
+    wi.push_back(l.impulse);
+  }
+  w.array("dem/walls/force", wf);
+  w.array("dem/walls/impulse", wi);
 }
 
 }  // namespace
@@ -59,17 +72,180 @@ void DemSolver<D>::save_state(StateWriter& w) const {
   w.array("dem/bodies/search_position", body_cand_pos_);
   w.array("dem/bodies/search_rotation", body_cand_angle_);
   w.array("dem/external_force", f_ext_);
-  std::vector<Vec<D>> wf, wi;
-  for (const auto& l : wall_loads_) {
-    wf.push_back(l.force);
-    wi.push_back(l.impulse);
+  save_wall_loads(w, wall_loads_);
+}
+
+template <int D>
+std::vector<PairRecord<D>> DemSolver<D>::pair_records() const {
+  std::vector<PairRecord<D>> out;
+  const std::size_t n = owned();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_.partner[k];
+      if (pairs_.hist[k].radius <= 0 || (j >= n && p_.id[j] < p_.id[i])) continue;  // inactive, or the other rank's
+      out.push_back({p_.id[i], p_.id[j], pairs_.hist[k], rolling_ ? pairs_.roll[k] : spin_zero<D>()});
+    }
+  return out;
+}
+
+template <int D>
+int DemSolver<D>::checkpoint_row_width() const {
+  constexpr int h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
+  return static_cast<int>(walls_c_.size()) * (h + (rolling_ ? sp : 0)) + D;
+}
+
+template <int D>
+void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
+  auto put = [&](const auto& v) {
+    const auto* d = reinterpret_cast<const double*>(&v);
+    out.insert(out.end(), d, d + sizeof(v) / sizeof(double));
+  };
+  const auto& xb = nl_.build_positions();
+  for (std::size_t i = 0; i < owned(); ++i) {
+    for (const auto& w : walls_c_) {
+      put(w.hist[i]);
+      if (rolling_) put(w.roll[i]);
+    }
+    put(xb[i]);
   }
-  w.array("dem/walls/force", wf);
-  w.array("dem/walls/impulse", wi);
+}
+
+template <int D>
+void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const std::vector<double>& wall_rows,
+                                 const std::vector<PairRecord<D>>& records,
+                                 const std::vector<WallLoad<Vec<D>>>& loads) const {
+  Particles<D>::for_each_field(
+      all, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
+  w.integer("dem/steps", static_cast<std::int64_t>(steps_));
+  w.integer("dem/neighbor/builds", nl_.builds());
+  std::vector<std::int64_t> ids;
+  std::vector<contact::TangentialHistory<D>> hist;
+  std::vector<Spin<D>> roll;
+  for (const auto& rec : records) {
+    ids.push_back(rec.a);
+    ids.push_back(rec.b);
+    hist.push_back(rec.h);
+    if (rolling_) roll.push_back(rec.roll);
+  }
+  w.write("dem/contacts/records/ids", ids, 2);
+  w.array("dem/contacts/records/history", hist);
+  if (rolling_) w.array("dem/contacts/records/rolling", roll);
+  // Rows of checkpoint_row_width() doubles per particle, by id: the wall
+  // springs, then the position at the last neighbor-list build.
+  const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
+  std::vector<Vec<D>> xb(n);
+  for (std::size_t i = 0; i < n; ++i) std::memcpy(&xb[i], wall_rows.data() + i * width + width - D, sizeof(Vec<D>));
+  w.array("dem/neighbor/build_positions", xb);
+  for (std::size_t k = 0; k < walls_c_.size(); ++k) {
+    ContactStore<D> store;
+    store.assign(n, rolling_);
+    const std::size_t per = (width - D) / walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* row = wall_rows.data() + i * width + k * per;
+      std::memcpy(&store.hist[i], row, sizeof(store.hist[i]));
+      if (rolling_) std::memcpy(&store.roll[i], row + h, sizeof(store.roll[i]));
+    }
+    save_store(w, "dem/contacts/wall_" + std::to_string(k) + "/", store);
+  }
+  w.array("dem/bodies/search_position", std::vector<Vec<D>>{});
+  w.array("dem/bodies/search_rotation", std::vector<double>{});
+  w.array("dem/external_force", std::vector<Vec<D>>{});
+  save_wall_loads(w, loads);
+}
+
+// A checkpoint onto a fresh neighbor list: the particles (of this rank's
+// slab, on several ranks) and their wall springs, the pair springs as
+// records (from the file's records, or from its list), then a rebuild.
+template <int D>
+void DemSolver<D>::load_rebuilt(const StateReader& r) {
+  Particles<D> all;
+  load_particles(r, all);
+  const std::size_t n_all = all.size();
+  std::vector<PairRecord<D>> records;
+  if (r.has("dem/contacts/records/ids")) {
+    const std::vector<std::int64_t> ids = r.read_integers("dem/contacts/records/ids");
+    std::vector<contact::TangentialHistory<D>> hist;
+    std::vector<Spin<D>> roll;
+    r.array("dem/contacts/records/history", hist, ids.size() / 2);
+    if (rolling_) r.array("dem/contacts/records/rolling", roll, hist.size());
+    for (std::size_t k = 0; k < hist.size(); ++k) {
+      if (ids[2 * k] < 0 || ids[2 * k + 1] < 0 || static_cast<std::size_t>(std::max(ids[2 * k], ids[2 * k + 1])) >= n_all)
+        r.fail("dem/contacts/records/ids holds an id out of range");
+      records.push_back({ids[2 * k], ids[2 * k + 1], hist[k], rolling_ ? roll[k] : spin_zero<D>()});
+    }
+  } else {  // a one-rank checkpoint: its list, in its stored order
+    std::vector<std::uint32_t> offset, partner;
+    r.array("dem/neighbor/offset", offset, n_all + 1);
+    r.array("dem/neighbor/partner", partner);
+    ContactStore<D> pairs;
+    load_store(r, "dem/contacts/pairs/", pairs, partner.size(), rolling_);
+    if (offset.back() != partner.size()) r.fail("dem/neighbor/offset does not match the partner list");
+    for (std::size_t i = 0; i < n_all; ++i)
+      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+        if (partner[k] >= n_all) r.fail("dem/neighbor/partner holds a particle out of range");
+        if (pairs.hist[k].radius > 0)
+          records.push_back({all.id[i], all.id[partner[k]], pairs.hist[k], rolling_ ? pairs.roll[k] : spin_zero<D>()});
+      }
+  }
+  std::vector<ContactStore<D>> walls(walls_c_.size());
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    load_store(r, "dem/contacts/wall_" + std::to_string(k) + "/", walls[k], n_all, rolling_);
+  // The list is built where the run built its last one (the positions at
+  // that build, as the slabs were then), so that the next rebuild and the
+  // wrapping of periodic positions fall at the same steps as without the
+  // stop: the resumed run then differs only in the order of its force sums.
+  std::vector<Vec<D>> xb;
+  r.array("dem/neighbor/build_positions", xb, n_all);
+  std::vector<Vec<D>> now(n_all);
+  for (std::size_t i = 0; i < n_all; ++i) {
+    now[all.id[i]] = all.x[i];
+    all.x[i] = xb[i];
+  }
+  std::vector<std::uint32_t> rows(n_all);
+  for (std::uint32_t i = 0; i < n_all; ++i) rows[i] = i;
+  if (halo_) {
+    if (n_all != n_total_)
+      r.fail("the checkpoint holds " + std::to_string(n_all) + " particles, this run " + std::to_string(n_total_));
+    rows = halo_->owned_of(all);  // by the build positions: the slabs as at the last rebuild
+    n_own_ = rows.size();
+  } else if (n_all != p_.size()) {
+    r.fail("the checkpoint holds " + std::to_string(n_all) + " particles, this solver " + std::to_string(p_.size()));
+  }
+  all.keep(rows);
+  p_ = std::move(all);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    ContactStore<D>& c = walls_c_[k];
+    c.assign(rows.size(), rolling_);
+    for (std::size_t q = 0; q < rows.size(); ++q) {
+      c.hist[q] = walls[k].hist[rows[q]];
+      if (rolling_) c.roll[q] = walls[k].roll[rows[q]];
+    }
+  }
+  steps_ = static_cast<std::uint64_t>(r.integer("dem/steps"));
+  if (r.has("dem/walls/force")) {
+    std::vector<Vec<D>> wf, wi;
+    r.array("dem/walls/force", wf, walls_.size());
+    r.array("dem/walls/impulse", wi, walls_.size());
+    const bool first = !halo_ || halo_->rank() == 0;  // summed over the ranks: rank 0 carries them on
+    for (std::size_t k = 0; k < walls_.size(); ++k) wall_loads_[k] = first ? WallLoad<Vec<D>>{wf[k], wi[k]} : WallLoad<Vec<D>>{};
+  }
+  nl_.offset.clear();
+  nl_.partner.clear();
+  nl_.restore({}, static_cast<int>(r.integer("dem/neighbor/builds")));
+  pending_ = std::move(records);
+  rebuild();  // ghosts, a fresh list, the springs by id; the forces are the file's
+  for (std::size_t i = 0; i < owned(); ++i) p_.x[i] = now[p_.id[i]];  // back to where the particles are
+  if (halo_) halo_->update_ghosts(p_, n_own_);
 }
 
 template <int D>
 void DemSolver<D>::load_state(const StateReader& r) {
+  if (halo_ || r.has("dem/contacts/records/ids")) {
+    if (bodies_ || r.read_doubles("dem/external_force", D).size() > 0)
+      r.fail("a checkpoint with bodies or gas is read on one rank only, and only if written on one");
+    load_rebuilt(r);
+    return;
+  }
   const std::size_t n = p_.size();
   Particles<D> p;
   load_particles(r, p);
@@ -116,5 +292,15 @@ template void DemSolver<2>::save_state(StateWriter&) const;
 template void DemSolver<3>::save_state(StateWriter&) const;
 template void DemSolver<2>::load_state(const StateReader&);
 template void DemSolver<3>::load_state(const StateReader&);
+template std::vector<PairRecord<2>> DemSolver<2>::pair_records() const;
+template int DemSolver<2>::checkpoint_row_width() const;
+template void DemSolver<2>::append_checkpoint_rows(std::vector<double>&) const;
+template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, const std::vector<double>&,
+                                          const std::vector<PairRecord<2>>&, const std::vector<WallLoad<Vec<2>>>&) const;
+template std::vector<PairRecord<3>> DemSolver<3>::pair_records() const;
+template int DemSolver<3>::checkpoint_row_width() const;
+template void DemSolver<3>::append_checkpoint_rows(std::vector<double>&) const;
+template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, const std::vector<double>&,
+                                          const std::vector<PairRecord<3>>&, const std::vector<WallLoad<Vec<3>>>&) const;
 
 }  // namespace ibdem

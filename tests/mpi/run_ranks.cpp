@@ -101,10 +101,10 @@ TEST_CASE("on more than one rank, what is not divided yet is refused once, with 
   CHECK(g.code == 2);
   CHECK(g.out.find("[gas] is not divided between MPI ranks yet") != std::string::npos);
   const std::string dir = ibdem::test::fresh_dir("mpi_run", "resume");
-  const auto r = mpirun(2, "run " + kBed + " --out " + dir + " --resume");
+  const auto r = mpirun(2, "run " + kBed + " --out " + dir + " --resume");  // nothing to resume
   INFO(r.out);
   CHECK(r.code == 2);
-  CHECK(r.out.find("--resume on 2 MPI ranks") != std::string::npos);
+  CHECK(r.out.find("no checkpoint here") != std::string::npos);
   const auto bad = mpirun(2, "run " + kBed + " --out " + dir + " --set dem.time_step=-1");
   INFO(bad.out);
   CHECK(bad.code == 2);
@@ -120,4 +120,53 @@ TEST_CASE("on more than one rank, what is not divided yet is refused once, with 
   INFO(thin.out);
   CHECK(thin.code == 2);
   CHECK(thin.out.find("too short for 4 slabs") != std::string::npos);
+}
+
+// A run checkpointed on one rank continues on 2 and 4; one checkpointed on
+// 2 continues on 1 and 4: each ends within round-off of the uninterrupted
+// one-rank run, with the tolerances above. The resumed run builds its
+// neighbor list afresh from the positions at the last build (so rebuilds
+// and the wrapping of periodic positions fall at the same steps); only its
+// force sums run in another order. Measured: positions equal in all 12
+// printed digits, floor force 4e-12 (1 -> N) and 2e-10 (2 -> N, the first
+// half's own) of its largest. Built from the current positions instead, the
+// rebuild schedule moved and the floor force drifted to 4e-3 by the end.
+TEST_CASE("a checkpoint of one rank count resumes on another, to round-off", "[mpi][run][restart]") {
+  const std::string ck = " --set output.checkpoint_interval=2e-4 --quiet --threads 1";
+  const std::string full = ibdem::test::fresh_dir("mpi_run", "resume_full");
+  REQUIRE(run_ibdem("run " + kBed + " --out " + full + ck).code == 0);
+  struct Case {
+    int first, then;
+  };
+  for (const Case c : {Case{1, 2}, Case{1, 4}, Case{2, 1}, Case{2, 4}}) {
+    const std::string dir =
+        ibdem::test::fresh_dir("mpi_run", "resume_" + std::to_string(c.first) + "_" + std::to_string(c.then));
+    auto launch = [&](int np, const std::string& args) {
+      return np == 1 ? run_ibdem(args) : mpirun(np, args);
+    };
+    const auto a = launch(c.first, "run " + kBed + " --out " + dir + ck + " --end-time 3e-4");
+    INFO(c.first << " then " << c.then << " ranks: " << a.out);
+    REQUIRE(a.code == 0);
+    const auto b = launch(c.then, "run " + kBed + " --out " + dir + ck + " --resume");
+    INFO(b.out);
+    REQUIRE(b.code == 0);
+    CHECK(report_value(dir, "ranks") == std::to_string(c.then));
+    const auto ta = read_csv(full + "/probes/tracer.csv"), tb = read_csv(dir + "/probes/tracer.csv");
+    REQUIRE(ta.size() == tb.size());
+    double dx = 0;
+    for (std::size_t k = 0; k < ta.size(); ++k)
+      for (const char* col : {"x", "y", "z"}) dx = std::max(dx, std::abs(num(ta[k], col) - num(tb[k], col)));
+    const auto fa = read_csv(full + "/probes/floor.csv"), fb = read_csv(dir + "/probes/floor.csv");
+    REQUIRE(fa.size() == fb.size());
+    double scale = 0, df = 0;
+    for (std::size_t k = 0; k < fa.size(); ++k)
+      for (const char* col : {"force_z", "impulse_z"}) {
+        scale = std::max(scale, std::abs(num(fa[k], col)));
+        df = std::max(df, std::abs(num(fa[k], col) - num(fb[k], col)));
+      }
+    UNSCOPED_INFO(c.first << " -> " << c.then << " ranks: positions " << dx << " m, floor " << df / scale);
+    CHECK(dx < 1e-9);
+    CHECK(df <= 1e-9 * scale);
+    CHECK(slurp(fs::path(dir) / "series.pvd") == slurp(fs::path(full) / "series.pvd"));
+  }
 }

@@ -34,9 +34,10 @@ class RunOutputs {
   // After the step that ended at t: the gas log's row, the samples and the
   // frame due, and a checkpoint if one is due before the end (`more`).
   void after_step(double t, bool more);
-  // Whether after_step(t, ...) will sample a probe or write a frame (on
-  // more than one rank the particles are gathered for it first).
-  bool due(double t) const;
+  // What after_step(t, more) will write: 2 a checkpoint, 1 a probe sample
+  // or a frame, 0 nothing (on more than one rank the state is gathered for
+  // it first).
+  int due(double t, bool more) const;
   // checkpoint.h5 now (written whole, then renamed over the last one).
   void checkpoint(double t);
   // The run has stopped at t: the probes' last files.

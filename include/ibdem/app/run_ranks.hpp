@@ -14,6 +14,7 @@ enum RankCommand : int {
   kRanksNothing = 0,     // after: nothing to gather
   kRanksGather = 1,      // after: outputs are due: Simulation::gather()
   kRanksHealth = 2,      // after: a progress line may come: the DEM's health only
+  kRanksCheckpoint = 3,  // after: a checkpoint is due: Simulation::gather(true)
   kRanksGo = 1,          // before set-up: the run folder is ready
 };
 

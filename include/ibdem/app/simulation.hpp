@@ -85,15 +85,17 @@ class Simulation {
   }
 
   // MPI ranks (issue 19; simulation_ranks.cpp). Under mpirun every rank
-  // makes the same particles and keeps those of its slab of the domain
-  // before the DEM is built; relaxing overlaps, settling and the steps
-  // then run divided. A scene with gas or bodies, or without particles, or
-  // a resumed one, is refused (InputError) on more than one rank: not
-  // divided yet.
+  // makes (or reads from the checkpoint) the same particles and keeps those
+  // of its slab of the domain before the DEM is built; relaxing overlaps,
+  // settling and the steps then run divided; rank 0 writes checkpoints from
+  // a gathered state, which any rank count resumes. A scene with gas or
+  // bodies, or without particles, is refused (InputError) on more than one
+  // rank: not divided yet.
   int ranks() const { return ranks_; }
   // Collective: the particles, the walls' loads and the DEM's health from
-  // every rank onto rank 0, for the outputs (probes, frames, report).
-  void gather();
+  // every rank onto rank 0, for the outputs (probes, frames, report); with
+  // `checkpoint`, the contact springs too, for save_state() on rank 0.
+  void gather(bool checkpoint = false);
   // Collective: the DEM's health only (energy, contacts, overlap), for a
   // progress line.
   void gather_health();
@@ -162,13 +164,18 @@ class Simulation {
   // On more than one rank (simulation_ranks.cpp): the gathered view.
   int ranks_ = 1;
   Particles<D> gathered_;
-  std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), as asked
+  std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), wall springs
+  int gathered_width_ = 0, gathered_walls_at_ = 0, gathered_walls_width_ = 0;  // columns of gathered_extra_
+  bool gathered_springs_ = false;  // the last gather was one for a checkpoint
+  std::vector<PairRecord<D>> gathered_records_;
   std::vector<WallLoad<Vec<D>>> gathered_loads_;
   double gathered_ke_ = 0, gathered_overlap_ = 0;
   std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0;
   std::string decomposition_;
   // The slabs of this run's ranks (none on one rank); refuses what is not divided yet.
   std::optional<SlabSplit> plan_ranks(const Particles<D>& p, const StateReader* resume);
+  // The DEM's part of a checkpoint on several ranks (rank 0, after gather(true)).
+  void save_dem_gathered(StateWriter& w) const;
   // This rank's value, or every rank's largest or sum (one rank: itself).
   double all_max(double x) const;
   double all_sum(double x) const;

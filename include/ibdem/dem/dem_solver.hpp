@@ -86,6 +86,8 @@ class DemSolver {
   // The whole state a restart needs to continue bit for bit: particles in
   // their current order with forces, the neighbor list and its build
   // positions, every contact history, body candidates, drag (dem_state.cpp).
+  // On several ranks, or from a checkpoint written on several, the list is
+  // built afresh at load and the run continues to round-off.
   void save_state(StateWriter& w) const;
   void load_state(const StateReader& r);
 
@@ -105,6 +107,21 @@ class DemSolver {
   const ParticleHalo<D>* halo() const { return halo_.get(); }
   // Force and impulse on every wall summed over the ranks (collective).
   std::vector<WallLoad<Vec<D>>> total_wall_loads() const;
+
+  // Checkpoints on several ranks (dem_state.cpp): this rank's share of the
+  // contact state for rank 0 to write. The active pair springs of its
+  // particles, each pair once over all ranks (where the smaller id is);
+  // per particle, checkpoint_row_width() doubles: its wall springs and its
+  // position at the last neighbor-list build.
+  std::vector<PairRecord<D>> pair_records() const;
+  int checkpoint_row_width() const;
+  void append_checkpoint_rows(std::vector<double>& out) const;
+  // The DEM's part of a checkpoint from a state gathered on rank 0: every
+  // particle in id order, its rows (checkpoint_row_width()),
+  // the pair springs as records; no neighbor list: it is built afresh when
+  // the checkpoint is read, on any number of ranks (load_state).
+  void save_gathered(StateWriter& w, const Particles<D>& all, const std::vector<double>& wall_rows,
+                     const std::vector<PairRecord<D>>& records, const std::vector<WallLoad<Vec<D>>>& loads) const;
 
  private:
   struct ThreadScratch;
@@ -164,6 +181,10 @@ class DemSolver {
   void migrate(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
                const ContactStore<D>& old, std::vector<PairRecord<D>>& arrived);
   void apply_records(const std::vector<PairRecord<D>>& records);
+  std::vector<PairRecord<D>> pending_;  // pair springs read from a checkpoint, for the next rebuild
+  // A checkpoint read onto a fresh neighbor list: written on several ranks,
+  // or read on several (load_state).
+  void load_rebuilt(const StateReader& r);
   // Keeps this rank's particles of the full set and sets up the halo and
   // the neighbor list of its slab (no list built yet).
   void take_slab(MPI_Comm comm, const SlabSplit& split);
