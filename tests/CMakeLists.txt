@@ -31,6 +31,7 @@ endfunction()
 
 ibdem_test(unit_contact_law SOURCES unit/contact_law.cpp)
 ibdem_test(unit_resolved_text SOURCES unit/resolved_text.cpp)
+ibdem_test(unit_void_fraction_2d SOURCES unit/void_fraction_2d.cpp)
 ibdem_test(unit_neighbor_list SOURCES unit/neighbor_list.cpp)
 ibdem_test(unit_contact_sums SOURCES unit/contact_sums.cpp)
 ibdem_test(unit_drag_laws SOURCES unit/drag_laws.cpp)

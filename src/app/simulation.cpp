@@ -153,7 +153,7 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
-  if (dem_) coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag);
+  if (dem_) coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, 0.05, gs.void_fraction_2d);
   else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
   if (!bodies_.empty()) {
     std::array<double, D> up{};

@@ -14,8 +14,10 @@ inline double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 }  // namespace
 
 template <int D>
-GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor)
-    : g_(grid), law_(drag), eps_floor_(eps_floor), cells_(grid.interior()) {
+GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor,
+                                            void2d::Model void_2d)
+    : g_(grid), law_(drag), eps_floor_(eps_floor), hoomans_(D == 2 && void_2d == void2d::Model::Hoomans),
+      cells_(grid.interior()) {
   eps_.assign(g_.total, 1.0);
   for (int a = 0; a < D; ++a) {
     B_[a].assign(g_.total, 0.0);
@@ -32,14 +34,15 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   for (std::size_t i = 0; i < n; ++i) {
     cell_w_[i] = grid_stencil(g_, p.x[i]);
     for (int a = 0; a < D; ++a) face_w_[i][a] = grid_stencil(g_, p.x[i], a);
-    const double v = sphere_volume(p.radius[i]);
+    const double r = p.radius[i];
+    const double v = hoomans_ ? M_PI * r * r : sphere_volume(r);  // a disc's area, or the sphere's volume
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
   }
-  const double vc = g_.cell_volume();
+  const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
   floored_ = 0;
   min_raw_ = 1;
   for (std::size_t c : cells_) {
-    const double e = 1 - vp[c] / vc;  // Eq. 14
+    const double e = hoomans_ ? void2d::hoomans(1 - vp[c] / vc) : 1 - vp[c] / vc;  // Hoomans et al. 1996, or Eq. 14
     min_raw_ = std::min(min_raw_, e);
     if (e < eps_floor_) ++floored_;
     eps_[c] = std::max(e, eps_floor_);

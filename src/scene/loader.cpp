@@ -395,6 +395,11 @@ class Loader {
     gs.bulk_viscosity = r.number("bulk_viscosity");
     g.time_step = r.number("time_step");
     g.drag = drag::find_drag_law(r.string("drag"))->model;  // the schema lists the table's names
+    const std::string v2 = r.string("void_fraction_2d");
+    for (const auto& m : void2d::models())
+      if (v2 == m.name) g.void_fraction_2d = m.model;
+    if (s.dimensions == 3 && g.void_fraction_2d != void2d::Model::Slab)
+      r.fail("void_fraction_2d", "applies only to 2-D scenes (a 3-D bed's spheres fill their cells); remove it");
     gs.tolerance = r.number("tolerance");
     gs.max_iterations = static_cast<int>(r.integer("max_iterations"));
     gs.divergence_residual = r.number("divergence_residual");

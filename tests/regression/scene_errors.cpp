@@ -154,6 +154,12 @@ TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
   expect_error("gas_dt_implicit", gas + "viscous = \"implicit\"\ntime_step = 0.1\n", {"[gas] time_step", "gas_drag_relaxation_glass"}, "run");
   // A gas step of 1e300 s: once taken as one DEM step (the step ratio
   // overflowed its integer), now refused.
+  const std::string base3 = replace(replace(replace(replace(kBase, "dimensions = 2", "dimensions = 3"),
+                                                    "lower = [0.0, 0.0]", "lower = [0.0, 0.0, 0.0]"),
+                                            "upper = [0.002, 0.002]", "upper = [0.002, 0.002, 0.002]"),
+                                    "gravity = [0.0, -9.81]", "gravity = [0.0, 0.0, -9.81]");
+  expect_error("gas_void_2d_in_3d", base3 + "\n[gas]\ncells = [4, 4, 4]\nvoid_fraction_2d = \"hoomans\"\n",
+               {"void_fraction_2d", "applies only to 2-D scenes"});
   expect_error("gas_dt_absurd", gas + "time_step = 1e300\n", {"[gas] time_step = 1e+300 s", "at most 1e9"});
   expect_error("gas_cells_count", kBase + "\n[gas]\ncells = [4, 4, 4]\n", {"[gas]", "cells", "2 cell counts"});
   expect_error("gas_cells_one", kBase + "\n[gas]\ncells = [1, 4]\n", {"cells", "at least 2 cells"}, "run");

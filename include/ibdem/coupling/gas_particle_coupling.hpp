@@ -22,6 +22,7 @@
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/coupling/void_fraction_2d.hpp"
 #include "ibdem/gas/stencil.hpp"
 
 namespace ibdem {
@@ -30,10 +31,13 @@ template <int D>
 class GasParticleCoupling {
  public:
   static constexpr int kCorners = Stencil<D>::kCorners;
-  GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor = 0.05);
+  GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor = 0.05,
+                      void2d::Model void_2d = void2d::Model::Slab);
 
   // Eq. 14: eps_e = 1 - V_p / V_cell per interior cell (storage index
-  // space). Also records the weights of every particle for the calls below.
+  // space); in 2-D with void2d::Model::Hoomans, the discs' area fraction
+  // turned 3-D (coupling/void_fraction_2d.hpp). Also records the weights of
+  // every particle for the calls below.
   const std::vector<double>& void_fraction(const Particles<D>& p);
 
   // Drag coefficients beta_i (Eq. 3's eps f_d = beta (u - v), the scene's
@@ -67,6 +71,7 @@ class GasParticleCoupling {
   GasGrid<D> g_;
   drag::DragModel law_;
   double eps_floor_;
+  bool hoomans_ = false;  // 2-D: void fraction from the disc area fraction
   std::vector<std::size_t> cells_;  // interior cells
   std::vector<double> eps_, eps_real_;
   const std::vector<double>* alpha_ = nullptr;
