@@ -152,7 +152,9 @@ TEST_CASE("a format-2 checkpoint (0.5's first layout) resumes to the uninterrupt
   CHECK(old.format() == "ibdem checkpoint 2");
   CHECK(old.scalar("run/time") == Approx(1e-3).margin(1e-4));
   REQUIRE(run(fixture + "/scene.toml", full, "--threads 1").code == 0);
-  const auto res = run_ibdem("run --resume " + resumed + " --quiet --threads 1");
+  // The scene named as the full run names it (the checkpoint's run/scene_file
+  // is where the fixture was written, not this checkout).
+  const auto res = run(fixture + "/scene.toml", resumed, "--resume --threads 1");
   INFO(res.out);
   REQUIRE(res.code == 0);
   CHECK(CheckpointReader(resumed + "/checkpoint.h5").format() == "ibdem checkpoint 3");
