@@ -25,6 +25,7 @@
 #include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/io/json.hpp"
 #include "ibdem/io/vtk_output.hpp"
+#include "ibdem/scene/loader.hpp"
 #include "ibdem/scene/resolved_text.hpp"
 #include "ibdem/util/error.hpp"
 #include "ibdem/util/mpi_env.hpp"
@@ -43,7 +44,8 @@ int thread_count(int requested) { return requested > 0 ? requested : omp_get_num
 
 // A checkpoint continues only the scene that wrote it (end_time may change).
 // Floats compare by value: a checkpoint of a build that wrote them with 17
-// digits continues under one that writes them shortest.
+// digits continues under one that writes them shortest; keys added since,
+// at their defaults, are no difference.
 void check_same_scene(const Scene& s, const StateReader& r) {
   auto lines = [](const std::string& text) {
     std::vector<std::string> out;
@@ -53,7 +55,14 @@ void check_same_scene(const Scene& s, const StateReader& r) {
       if (l.rfind("#", 0) != 0 && l.rfind("end_time", 0) != 0) out.push_back(l);
     return out;
   };
-  const auto a = lines(r.read_text("run/scene")), b = lines(s.resolved_toml);
+  // The checkpoint's scene resolved again by this build: a key added since
+  // (with its default) is then no difference, a value changed by the user is.
+  std::string theirs = r.read_text("run/scene");
+  try {
+    theirs = load_scene_text(theirs, s.file).resolved_toml;
+  } catch (const InputError&) {  // not a scene this build reads: compared as stored
+  }
+  const auto a = lines(theirs), b = lines(s.resolved_toml);
   for (std::size_t k = 0; k < std::max(a.size(), b.size()); ++k) {
     const std::string x = k < a.size() ? a[k] : "(end)", y = k < b.size() ? b[k] : "(end)";
     if (x != y)
