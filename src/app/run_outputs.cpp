@@ -75,7 +75,7 @@ void RunOutputs<D>::sample(double t, bool force) {
   const ProbeInput<D> in = probe_input();
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const double iv = probes_[k]->spec().interval;
-    if (force || iv == 0 || t >= next_sample_[k] - half_step_) {
+    if (force || sample_due(k, t)) {
       probes_[k]->sample(t, in);
       next_sample_[k] += iv;
       while (iv > 0 && next_sample_[k] <= t) next_sample_[k] += iv;
@@ -105,14 +105,27 @@ void RunOutputs<D>::write_frame(double t) {
 }
 
 template <int D>
+bool RunOutputs<D>::sample_due(std::size_t k, double t) const {
+  const double iv = probes_[k]->spec().interval;
+  return iv == 0 || t >= next_sample_[k] - half_step_;
+}
+
+template <int D>
+bool RunOutputs<D>::frame_due(double t) const {
+  return frames_ && t >= next_frame_ - half_step_;
+}
+
+template <int D>
+bool RunOutputs<D>::checkpoint_due(double t, bool more) const {
+  return s_.output.checkpoint_interval > 0 && more && t >= next_ckpt_ - half_step_;
+}
+
+template <int D>
 int RunOutputs<D>::due(double t, bool more) const {
-  const double iv = s_.output.checkpoint_interval;
-  if (iv > 0 && more && t >= next_ckpt_ - half_step_) return 2;  // as after_step decides
-  for (std::size_t k = 0; k < probes_.size(); ++k) {
-    const double piv = probes_[k]->spec().interval;
-    if (piv == 0 || t >= next_sample_[k] - half_step_) return 1;
-  }
-  return frames_ && t >= next_frame_ - half_step_ ? 1 : 0;
+  if (checkpoint_due(t, more)) return 2;
+  for (std::size_t k = 0; k < probes_.size(); ++k)
+    if (sample_due(k, t)) return 1;
+  return frame_due(t) ? 1 : 0;
 }
 
 template <int D>
@@ -124,9 +137,9 @@ void RunOutputs<D>::after_step(double t, bool more) {
     ++gas_log_rows_;
   }
   sample(t, false);
-  if (frames_ && t >= next_frame_ - half_step_) write_frame(t);
+  if (frame_due(t)) write_frame(t);
   const double iv = s_.output.checkpoint_interval;
-  if (iv > 0 && more && t >= next_ckpt_ - half_step_) {
+  if (checkpoint_due(t, more)) {
     while (next_ckpt_ <= t + half_step_) next_ckpt_ += iv;
     checkpoint(t);
   }

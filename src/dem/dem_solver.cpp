@@ -671,20 +671,12 @@ void DemSolver<D>::for_each_contact(F&& f) const {
 template <int D>
 std::size_t DemSolver<D>::active_contacts() const {
   std::size_t c = 0;
-  if (halo_) {  // a pair across a cut is listed on both ranks: counted where the smaller id is
-    const std::uint32_t n = static_cast<std::uint32_t>(n_own_);
-    for (std::uint32_t i = 0; i < n; ++i)
-      for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
-        const std::uint32_t j = nl_.partner[k];
-        c += pairs_.hist[k].radius > 0 && (j < n || p_.id[i] < p_.id[j]);
-      }
-    for (const auto& w : walls_c_)
-      for (std::uint32_t i = 0; i < n; ++i) c += w.hist[i].radius > 0;
-    return c;
-  }
-  for (const auto& h : pairs_.hist) c += h.radius > 0;
+  const std::uint32_t n = static_cast<std::uint32_t>(owned());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k)
+      c += pairs_.hist[k].radius > 0 && pair_is_mine(i, nl_.partner[k]);
   for (const auto& w : walls_c_)
-    for (const auto& h : w.hist) c += h.radius > 0;
+    for (std::uint32_t i = 0; i < n; ++i) c += w.hist[i].radius > 0;
   for (const auto& b : bodies_c_)
     for (const auto& h : b.hist) c += h.radius > 0;
   return c;
@@ -695,10 +687,7 @@ std::size_t DemSolver<D>::listed_pairs() const {
   if (!halo_) return nl_.pair_count();
   std::size_t c = 0;
   for (std::uint32_t i = 0; i < n_own_; ++i)
-    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl_.partner[k];
-      c += j < n_own_ || p_.id[i] < p_.id[j];
-    }
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) c += pair_is_mine(i, nl_.partner[k]);
   return c;
 }
 

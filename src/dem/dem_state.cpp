@@ -53,7 +53,7 @@ void load_particles(const StateReader& r, Particles<D>& p) {
 
 template <int D>
 void DemSolver<D>::save_state(StateWriter& w) const {
-  if (halo_) throw RunError("checkpoints of particles divided between MPI ranks are not written yet (issue 19)");
+  if (halo_) throw RunError("a DEM divided between ranks is written by save_gathered on rank 0 (a bug)");
   Particles<D>::for_each_field(
       p_, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));
@@ -82,7 +82,7 @@ std::vector<PairRecord<D>> DemSolver<D>::pair_records() const {
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
       const std::uint32_t j = nl_.partner[k];
-      if (pairs_.hist[k].radius <= 0 || (j >= n && p_.id[j] < p_.id[i])) continue;  // inactive, or the other rank's
+      if (pairs_.hist[k].radius <= 0 || !pair_is_mine(static_cast<std::uint32_t>(i), j)) continue;
       out.push_back({p_.id[i], p_.id[j], pairs_.hist[k], rolling_ ? pairs_.roll[k] : spin_zero<D>()});
     }
   return out;

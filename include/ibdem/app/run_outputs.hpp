@@ -56,6 +56,10 @@ class RunOutputs {
 
  private:
   void sample(double t, bool force);
+  // The schedule after_step() and due() share.
+  bool sample_due(std::size_t k, double t) const;
+  bool frame_due(double t) const;
+  bool checkpoint_due(double t, bool more) const;
   ProbeInput<D> probe_input() const;
   void write_frame(double t);
   void save_state(StateWriter& w) const;

@@ -98,8 +98,8 @@ class DemSolver {
   // particles; from here on each keeps and steps the particles of its slab
   // of `split`, with ghost copies of its neighbours' within twice the
   // largest radius plus the skin (parallel/particle_halo.hpp). One rank in
-  // `comm`: nothing changes. Not yet with bodies, drag or checkpoints
-  // (refused with InputError).
+  // `comm`: nothing changes. Not yet with bodies or drag (refused with
+  // InputError).
   void distribute(MPI_Comm comm, const SlabSplit& split);
   // The particles this rank steps: the first owned() of particles(); the
   // rest are ghosts. Without distribute(): all of them.
@@ -181,6 +181,10 @@ class DemSolver {
   void migrate(const std::vector<std::uint32_t>& old_offset, const std::vector<std::uint32_t>& old_partner,
                const ContactStore<D>& old, std::vector<PairRecord<D>>& arrived);
   void apply_records(const std::vector<PairRecord<D>>& records);
+  // A pair listed under owned particle i with partner j is this rank's to
+  // count and to write: within the rank always, across a cut (listed on
+  // both ranks) where the smaller id is.
+  bool pair_is_mine(std::uint32_t i, std::uint32_t j) const { return j < owned() || p_.id[i] < p_.id[j]; }
   std::vector<PairRecord<D>> pending_;  // pair springs read from a checkpoint, for the next rebuild
   // A checkpoint read onto a fresh neighbor list: written on several ranks,
   // or read on several (load_state).
