@@ -153,8 +153,11 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
-  if (dem_) coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, 0.05, gs.void_fraction_2d);
-  else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
+  if (dem_) {
+    coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, 0.05, gs.void_fraction_2d);
+    if (ranks_ > 1) coupling_->set_ranks(dem_->halo()->comm());  // the gas whole on every rank, its sources summed
+    dem_->hold_external_force();
+  } else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
@@ -183,9 +186,10 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   }
   // The gas at rest over the (settled) bed, and the forces it exerts.
   auto& p = dem_->particles();
-  gas_->initialize(coupling_->void_fraction(p));
-  coupling_->deposit_drag(p, *gas_);
-  coupling_->particle_forces(p, *gas_, dem_->external_force());
+  const std::size_t own = dem_->owned();
+  gas_->initialize(coupling_->void_fraction(p, own));
+  coupling_->deposit_drag(p, own, *gas_);
+  coupling_->particle_forces(p, own, *gas_, dem_->external_force());
 }
 
 template <int D>
@@ -292,8 +296,8 @@ int Simulation<D>::advance() {
   GasStepInput<D> in{&gas_only_eps_};
   if (dem_) {
     auto& p = dem_->particles();
-    in.void_fraction = &coupling_->void_fraction(p);  // 3. void fractions (Eqs. 14, 20)
-    coupling_->deposit_drag(p, *gas_);               //    drag coefficients (Eqs. 5, 11)
+    in.void_fraction = &coupling_->void_fraction(p, dem_->owned());  // 3. void fractions (Eqs. 14, 20)
+    coupling_->deposit_drag(p, dem_->owned(), *gas_);               //    drag coefficients (Eqs. 5, 11)
     in.drag_coefficient = &coupling_->drag_coefficient();
     in.drag_source = &coupling_->drag_source();
   }
@@ -304,7 +308,7 @@ int Simulation<D>::advance() {
   }
   const GasStepStats& st = gas_->step(in);         // 4-9. the gas (Eqs. 18-24, A1-A20)
   auto t2 = Clock::now();
-  if (dem_) coupling_->particle_forces(dem_->particles(), *gas_, dem_->external_force());  // Eq. 3 for the next steps
+  if (dem_) coupling_->particle_forces(dem_->particles(), dem_->owned(), *gas_, dem_->external_force());  // Eq. 3, held
   if (ibm_) ibm_->collect_forces(bodies_, *gas_);                                         // Eqs. 28-29: - int f' dV
   auto t3 = Clock::now();
   auto& g = gas_stats_;

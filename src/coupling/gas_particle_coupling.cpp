@@ -26,8 +26,18 @@ GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragMo
 }
 
 template <int D>
-const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles<D>& p) {
-  const std::size_t n = p.size();
+void GasParticleCoupling<D>::sum_over_ranks(std::vector<double>& field) const {
+  if (comm_ == MPI_COMM_NULL) return;
+  int rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  const int n = static_cast<int>(field.size());
+  MPI_Reduce(rank == 0 ? MPI_IN_PLACE : field.data(), field.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm_);
+  MPI_Bcast(field.data(), n, MPI_DOUBLE, 0, comm_);
+}
+
+template <int D>
+const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles<D>& p, std::size_t owned) {
+  const std::size_t n = owned;
   cell_w_.resize(n);
   face_w_.resize(n);
   std::vector<double> vp(g_.total, 0.0);
@@ -38,6 +48,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
     const double v = hoomans_ ? M_PI * r * r : sphere_volume(r);  // a disc's area, or the sphere's volume
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
   }
+  sum_over_ranks(vp);  // the hat weights straddle rank borders: every rank's share
   const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
   floored_ = 0;
   min_raw_ = 1;
@@ -51,8 +62,8 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
 }
 
 template <int D>
-void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, const GasSolver<D>& gas) {
-  const std::size_t n = p.size();
+void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t owned, const GasSolver<D>& gas) {
+  const std::size_t n = owned;
   beta_.resize(n);
   v_dep_.resize(n);
   const double mu = gas.settings().viscosity;
@@ -96,14 +107,16 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, const GasSolver
         S[st.idx[c]] += wb * v_dep_[i][a];
       }
     }
+    sum_over_ranks(B);
+    sum_over_ranks(S);
   }
 }
 
 template <int D>
-void GasParticleCoupling<D>::particle_forces(const Particles<D>& p, const GasSolver<D>& gas,
+void GasParticleCoupling<D>::particle_forces(const Particles<D>& p, std::size_t owned, const GasSolver<D>& gas,
                                              std::vector<Vec<D>>& force) {
-  const std::size_t n = p.size();
-  force.resize(n);
+  const std::size_t n = owned;
+  force.assign(p.size(), Vec<D>::zero());
   drag_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
   for (std::size_t i = 0; i < n; ++i) {

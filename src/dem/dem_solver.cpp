@@ -68,6 +68,7 @@ void DemSolver<D>::rebuild() {
   }
   if (halo_) {  // ghosts after the owned particles; their contact rows unused
     halo_->build_ghosts(p_, n_own_);
+    if (ext_) f_ext_.resize(p_.size(), Vec<D>::zero());  // ghosts: their owner steps them
     for (auto& w : walls_c_) {
       w.hist.resize(p_.size(), {Vec<D>::zero(), 0.0});
       if (rolling_) w.roll.resize(p_.size(), spin_zero<D>());
@@ -114,7 +115,23 @@ void DemSolver<D>::migrate(const std::vector<std::uint32_t>& old_offset, const s
   }
   std::vector<ContactStore<D>*> stores;
   for (auto& w : walls_c_) stores.push_back(&w);
+  ContactStore<D> ext;  // the held drag travels as one more per-particle row
+  if (ext_) {
+    ext.hist.resize(n_own_);
+    for (std::size_t i = 0; i < n_own_; ++i) ext.hist[i] = {f_ext_[i], 0.0};
+    stores.push_back(&ext);
+  }
   n_own_ = halo_->migrate(p_, n_own_, leave, stores, out, arrived);
+  if (ext_) {
+    f_ext_.resize(n_own_);
+    for (std::size_t i = 0; i < n_own_; ++i) f_ext_[i] = ext.hist[i].force;
+  }
+}
+
+template <int D>
+void DemSolver<D>::hold_external_force() {
+  ext_ = true;
+  f_ext_.resize(p_.size(), Vec<D>::zero());  // a checkpoint's rows stay
 }
 
 // Pair histories that came with migrating particles, into the new list.
@@ -143,7 +160,6 @@ void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
 template <int D>
 void DemSolver<D>::take_slab(MPI_Comm comm, const SlabSplit& split) {
   if (bodies_) throw InputError("bodies are not yet divided between MPI ranks: run a scene with [[bodies]] on one rank");
-  if (!f_ext_.empty()) throw InputError("gas drag is not yet divided between MPI ranks: run a scene with [gas] on one rank");
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
   n_total_ = p_.size();

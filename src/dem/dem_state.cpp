@@ -91,7 +91,7 @@ std::vector<PairRecord<D>> DemSolver<D>::pair_records() const {
 template <int D>
 int DemSolver<D>::checkpoint_row_width() const {
   constexpr int h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
-  return static_cast<int>(walls_c_.size()) * (h + (rolling_ ? sp : 0)) + D;
+  return static_cast<int>(walls_c_.size()) * (h + (rolling_ ? sp : 0)) + (ext_ ? D : 0) + D;
 }
 
 template <int D>
@@ -106,6 +106,7 @@ void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
       put(w.hist[i]);
       if (rolling_) put(w.roll[i]);
     }
+    if (ext_) put(f_ext_[i]);
     put(xb[i]);
   }
 }
@@ -131,15 +132,20 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
   w.array("dem/contacts/records/history", hist);
   if (rolling_) w.array("dem/contacts/records/rolling", roll);
   // Rows of checkpoint_row_width() doubles per particle, by id: the wall
-  // springs, then the position at the last neighbor-list build.
+  // springs, the held drag (with gas), then the position at the last
+  // neighbor-list build.
   const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
-  std::vector<Vec<D>> xb(n);
-  for (std::size_t i = 0; i < n; ++i) std::memcpy(&xb[i], wall_rows.data() + i * width + width - D, sizeof(Vec<D>));
+  const std::size_t we = ext_ ? D : 0;
+  std::vector<Vec<D>> xb(n), fe(ext_ ? n : 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(&xb[i], wall_rows.data() + i * width + width - D, sizeof(Vec<D>));
+    if (ext_) std::memcpy(&fe[i], wall_rows.data() + i * width + width - 2 * D, sizeof(Vec<D>));
+  }
   w.array("dem/neighbor/build_positions", xb);
   for (std::size_t k = 0; k < walls_c_.size(); ++k) {
     ContactStore<D> store;
     store.assign(n, rolling_);
-    const std::size_t per = (width - D) / walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
+    const std::size_t per = (width - we - D) / walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
     for (std::size_t i = 0; i < n; ++i) {
       const double* row = wall_rows.data() + i * width + k * per;
       std::memcpy(&store.hist[i], row, sizeof(store.hist[i]));
@@ -149,7 +155,7 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
   }
   w.array("dem/bodies/search_position", std::vector<Vec<D>>{});
   w.array("dem/bodies/search_rotation", std::vector<double>{});
-  w.array("dem/external_force", std::vector<Vec<D>>{});
+  w.array("dem/external_force", fe);
   save_wall_loads(w, loads);
 }
 
@@ -201,6 +207,9 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
     now[all.id[i]] = all.x[i];
     all.x[i] = xb[i];
   }
+  std::vector<Vec<D>> fe;  // the held drag (with gas), in the file's particle order
+  r.array("dem/external_force", fe);
+  if (!fe.empty() && fe.size() != n_all) r.fail("dem/external_force does not match the particle count");
   std::vector<std::uint32_t> rows(n_all);
   for (std::uint32_t i = 0; i < n_all; ++i) rows[i] = i;
   if (halo_) {
@@ -213,6 +222,11 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
   }
   all.keep(rows);
   p_ = std::move(all);
+  if (!fe.empty()) {
+    ext_ = true;
+    f_ext_.resize(rows.size());
+    for (std::size_t q = 0; q < rows.size(); ++q) f_ext_[q] = fe[rows[q]];
+  }
   for (std::size_t k = 0; k < walls.size(); ++k) {
     ContactStore<D>& c = walls_c_[k];
     c.assign(rows.size(), rolling_);
@@ -241,8 +255,7 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
 template <int D>
 void DemSolver<D>::load_state(const StateReader& r) {
   if (halo_ || r.has("dem/contacts/records/ids")) {
-    if (bodies_ || r.read_doubles("dem/external_force", D).size() > 0)
-      r.fail("a checkpoint with bodies or gas is read on one rank only, and only if written on one");
+    if (bodies_) r.fail("a checkpoint with bodies is read on one rank only, and only if written on one");
     load_rebuilt(r);
     return;
   }

@@ -38,7 +38,9 @@ class HypreSystem final : public StructSystem<D> {
   HypreSystem(const StructBox<D>& box, int threads, SystemKind kind)
       : box_(box), threads_(threads), alone_(kind == SystemKind::DiagonallyDominant) {
     ensure_mpi();
-    const MPI_Comm comm = MPI_COMM_WORLD;
+    // Every rank solves the whole gas grid (replicated until the gas is
+    // divided, issue 19): one rank's communicator.
+    const MPI_Comm comm = MPI_COMM_SELF;
     for (int a = 0; a < D; ++a) {
       lo_[a] = box.lo[a];
       hi_[a] = box.hi[a];
@@ -144,7 +146,7 @@ class HypreSystem final : public StructSystem<D> {
   // viscous systems (diagonal mf/dt) converge with red-black everywhere.
   void set_up() {
     destroy_solvers();
-    const MPI_Comm comm = MPI_COMM_WORLD;
+    const MPI_Comm comm = MPI_COMM_SELF;  // the grid's (above)
     HYPRE_StructPFMGCreate(comm, &pfmg_);
     const bool jacobi = !alone_ && (periodic_[0] || periodic_[1] || periodic_[2]);
     HYPRE_StructPFMGSetRelaxType(pfmg_, jacobi ? 1 : 2);  // weighted Jacobi, red-black Gauss-Seidel

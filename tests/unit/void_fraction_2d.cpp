@@ -37,7 +37,7 @@ TEST_CASE("2-D void fraction of a close-packed layer: slab and hoomans", "[unit]
   for (const auto& [model, expect] : {std::pair{void2d::Model::Slab, 1 - M_PI / (3 * std::sqrt(3.0))},
                                       std::pair{void2d::Model::Hoomans, 1 - M_PI / (3 * std::sqrt(2.0))}}) {
     GasParticleCoupling<2> cpl(grid, drag::DiFelice{}, 0.05, model);
-    const auto& eps = cpl.void_fraction(p);
+    const auto& eps = cpl.void_fraction(p, p.size());
     double mean = 0, worst = 0;
     for (std::size_t c : grid.interior()) {
       mean += eps[c];

@@ -51,10 +51,10 @@ void move(Particles<D>& p, const std::vector<Vec<D>>& x0, double t, double r, do
 // One coupled gas step with the particles where they are now.
 template <int D>
 void coupled_step(const Particles<D>& p, GasParticleCoupling<D>& cpl, GasSolver<D>& gas, std::vector<Vec<D>>& f) {
-  const auto& eps = cpl.void_fraction(p);
-  cpl.deposit_drag(p, gas);
+  const auto& eps = cpl.void_fraction(p, p.size());
+  cpl.deposit_drag(p, p.size(), gas);
   gas.step({&eps});
-  cpl.particle_forces(p, gas, f);
+  cpl.particle_forces(p, p.size(), gas, f);
 }
 
 template <int D>
@@ -70,7 +70,7 @@ void exchange_case(std::array<int, D> n, std::size_t count, bool periodic_x) {
   std::vector<Vec<D>> x0 = p.x;
   GasSolver<D> gas(b.grid(), b.s, b.bc);
   GasParticleCoupling<D> cpl(gas.grid(), drag::DiFelice{});
-  gas.initialize(cpl.void_fraction(p));
+  gas.initialize(cpl.void_fraction(p, p.size()));
   std::vector<Vec<D>> f;
   double worst = 0;
   for (int k = 1; k <= 50; ++k) {
@@ -111,7 +111,7 @@ TEST_CASE("a closed box of gas with moving particles keeps its mass", "[gas][cou
   std::vector<Vec<2>> x0 = p.x;
   GasSolver<2> gas(b.grid(), b.s, b.bc);
   GasParticleCoupling<2> cpl(gas.grid(), drag::DiFelice{});
-  gas.initialize(cpl.void_fraction(p));
+  gas.initialize(cpl.void_fraction(p, p.size()));
   const double m0 = gas.total_mass();
   std::vector<Vec<2>> f;
   double worst = 0, umax = 0;

@@ -16,6 +16,14 @@
 //                              deposit_drag()   -> B, S, inputs of the gas step
 //   after the gas step,       particle_forces() -> Eq. 3 for each particle,
 //                              held over the next DEM sub-steps.
+//
+// On several MPI ranks (issue 19) each rank spreads the particles it steps
+// (the first `owned` of its particles; ghosts are another rank's) and the
+// grid sums are added over the ranks (rank 0 sums, then sends the totals),
+// so every rank holds the same void fraction and drag fields, and the drag
+// on the gas stays exactly minus the sum of the drags on the particles.
+#include <mpi.h>
+
 #include <array>
 #include <vector>
 
@@ -38,20 +46,21 @@ class GasParticleCoupling {
   // space); in 2-D with void2d::Model::Hoomans, the discs' area fraction
   // turned 3-D (coupling/void_fraction_2d.hpp). Also records the weights of
   // every particle for the calls below.
-  const std::vector<double>& void_fraction(const Particles<D>& p);
+  const std::vector<double>& void_fraction(const Particles<D>& p, std::size_t owned);
 
   // Drag coefficients beta_i (Eq. 3's eps f_d = beta (u - v), the scene's
   // drag law: Eq. 5 for Di Felice) from the gas state and the particles'
   // velocities now, spread onto the faces as B and S (Eq. 11).
-  void deposit_drag(const Particles<D>& p, const GasSolver<D>& gas);
+  void deposit_drag(const Particles<D>& p, std::size_t owned, const GasSolver<D>& gas);
   // Per face of each component, every storage index: B = sum_i w beta_i / V
   // and S = sum_i w beta_i v_i / V of the last deposit_drag().
   const FaceFields<D>& drag_coefficient() const { return B_; }
   const FaceFields<D>& drag_source() const { return S_; }
 
   // Eq. 3 for each particle with the gas's new state:
-  // -V_p grad p + V_p div tau + beta (u(x_p) - v_p), v_p as deposited.
-  void particle_forces(const Particles<D>& p, const GasSolver<D>& gas, std::vector<Vec<D>>& force);
+  // -V_p grad p + V_p div tau + beta (u(x_p) - v_p), v_p as deposited;
+  // `force` gets a row per particle of p, zero beyond the owned ones.
+  void particle_forces(const Particles<D>& p, std::size_t owned, const GasSolver<D>& gas, std::vector<Vec<D>>& force);
 
   // The drag part of the last particle_forces(), per particle, and the
   // force per volume it puts on the gas at each face (F*_fp of Eq. 11).
@@ -61,6 +70,9 @@ class GasParticleCoupling {
   // The bodies' solid fraction per cell (storage index space) for the real
   // void fraction of Eq. 20; null: no bodies.
   void set_solid_fraction(const std::vector<double>* alpha_cells) { alpha_ = alpha_cells; }
+
+  // The ranks whose particles share this grid (MPI_COMM_NULL: one).
+  void set_ranks(MPI_Comm comm) { comm_ = comm; }
 
   // Cells where eps_e fell below the floor (heavily overlapping particles or
   // cells smaller than particles): counted, and held at the floor.
@@ -82,6 +94,10 @@ class GasParticleCoupling {
   FaceFields<D> B_, S_;
   std::size_t floored_ = 0;
   double min_raw_ = 1;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  // The sum over the ranks of every rank's `field`, on every rank (the same
+  // bits everywhere: summed on rank 0 and broadcast).
+  void sum_over_ranks(std::vector<double>& field) const;
 };
 
 }  // namespace ibdem

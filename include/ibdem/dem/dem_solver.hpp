@@ -56,8 +56,11 @@ class DemSolver {
   // evaluation. The vector must outlive the solver.
   void attach_bodies(std::vector<RigidBody<D>>* bodies, const PeriodicFrame<D>& frame);
 
-  // Extra force per particle (drag), by index; cleared by nobody.
+  // Extra force per particle (drag), by index; cleared by nobody. Once
+  // held, a row per particle of particles() that travels with its particle
+  // between ranks and into checkpoints gathered from ranks.
   std::vector<Vec<D>>& external_force() { return f_ext_; }
+  void hold_external_force();
 
   double time_step() const { return run_.dt; }
   // The overlap (fraction of the smaller radius) that stops a step.
@@ -167,6 +170,7 @@ class DemSolver {
   std::vector<WallLoad<Vec<D>>> wall_loads_;
   std::vector<ContactStore<D>> bodies_c_;  // per body, per particle
   std::vector<Vec<D>> f_ext_;
+  bool ext_ = false;  // hold_external_force()
   std::vector<RigidBody<D>>* bodies_ = nullptr;
   PeriodicFrame<D> frame_;
   std::vector<std::vector<std::uint32_t>> body_cand_;  // per body, sorted particle indices
