@@ -17,7 +17,6 @@ std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const 
   if (n == 1) return std::nullopt;
   const std::string why = " is not divided between MPI ranks yet (issue 19): run this scene on one rank";
   if (s_.species.empty()) throw InputError(s_.file + ": a scene of the gas alone" + why);
-  if (!bodies_.empty()) throw InputError(s_.file + ": [[bodies]]" + why);
   Box box;
   box.lower = s_.lower;
   box.upper = s_.upper;

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -69,10 +70,11 @@ void DemSolver<D>::rebuild() {
   if (halo_) {  // ghosts after the owned particles; their contact rows unused
     halo_->build_ghosts(p_, n_own_);
     if (ext_) f_ext_.resize(p_.size(), Vec<D>::zero());  // ghosts: their owner steps them
-    for (auto& w : walls_c_) {
-      w.hist.resize(p_.size(), {Vec<D>::zero(), 0.0});
-      if (rolling_) w.roll.resize(p_.size(), spin_zero<D>());
-    }
+    for (auto* stores : {&walls_c_, &bodies_c_})
+      for (auto& w : *stores) {
+        w.hist.resize(p_.size(), {Vec<D>::zero(), 0.0});
+        if (rolling_) w.roll.resize(p_.size(), spin_zero<D>());
+      }
   }
   nl_.build(p_);
   if (halo_) {
@@ -115,6 +117,7 @@ void DemSolver<D>::migrate(const std::vector<std::uint32_t>& old_offset, const s
   }
   std::vector<ContactStore<D>*> stores;
   for (auto& w : walls_c_) stores.push_back(&w);
+  for (auto& b : bodies_c_) stores.push_back(&b);
   ContactStore<D> ext;  // the held drag travels as one more per-particle row
   if (ext_) {
     ext.hist.resize(n_own_);
@@ -159,7 +162,6 @@ void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
 
 template <int D>
 void DemSolver<D>::take_slab(MPI_Comm comm, const SlabSplit& split) {
-  if (bodies_) throw InputError("bodies are not yet divided between MPI ranks: run a scene with [[bodies]] on one rank");
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
   n_total_ = p_.size();
@@ -253,7 +255,7 @@ void DemSolver<D>::find_body_candidates() {
   const double skin = nl_.skin();
   for (std::size_t b = 0; b < nb; ++b) {
     const RigidBody<D>& body = (*bodies_)[b];
-    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+    for (std::uint32_t i = 0; i < owned(); ++i) {  // a ghost touches the body on its own rank
       const Vec<D> y = frame_.image_of(body, p_.x[i]);
       if (body.distance(y, nullptr) - p_.radius[i] < skin) body_cand_[b].push_back(i);
     }
@@ -478,6 +480,28 @@ void DemSolver<D>::sum_body_forces(int nthreads) {
       body.contact_torque += scratch_[t].body_t[b];
     }
   }
+  if (!halo_) return;
+  // Every rank's particles push the body: the sums over the ranks, the same
+  // bits on every rank (summed on rank 0, broadcast), so that a free body
+  // moves alike everywhere.
+  constexpr int w = D + static_cast<int>(sizeof(Spin<D>) / sizeof(double));
+  std::vector<double> loads;
+  loads.reserve(bodies_->size() * w);
+  for (const RigidBody<D>& body : *bodies_) {
+    const auto* f = reinterpret_cast<const double*>(&body.contact_force);
+    const auto* t = reinterpret_cast<const double*>(&body.contact_torque);
+    loads.insert(loads.end(), f, f + D);
+    loads.insert(loads.end(), t, t + w - D);
+  }
+  const MPI_Comm comm = halo_->comm();
+  const int n = static_cast<int>(loads.size());
+  MPI_Reduce(halo_->rank() == 0 ? MPI_IN_PLACE : loads.data(), loads.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm);
+  MPI_Bcast(loads.data(), n, MPI_DOUBLE, 0, comm);
+  for (std::size_t b = 0; b < bodies_->size(); ++b) {
+    RigidBody<D>& body = (*bodies_)[b];
+    std::memcpy(&body.contact_force, loads.data() + b * w, D * sizeof(double));
+    std::memcpy(&body.contact_torque, loads.data() + b * w + D, (w - D) * sizeof(double));
+  }
 }
 
 template <int D>
@@ -564,14 +588,15 @@ void DemSolver<D>::step() {
         rebuild();
         rebuilt = true;
         t_rebuild = seconds_since(tr);
-      } else if (bodies_moved_far()) {
-        const auto tr = Clock::now();
-        find_body_candidates();
-        rebuilt = true;
-        t_rebuild = seconds_since(tr);
-        tm_.neighbor += t_rebuild;
-      } else if (halo_) {
-        halo_->update_ghosts(p_, n_own_);  // the neighbours' drifted particles
+      } else {
+        if (bodies_moved_far()) {
+          const auto tr = Clock::now();
+          find_body_candidates();
+          rebuilt = true;
+          t_rebuild = seconds_since(tr);
+          tm_.neighbor += t_rebuild;
+        }
+        if (halo_) halo_->update_ghosts(p_, n_own_);  // the neighbours' drifted particles
       }
     };
     if (nt == 1) {

@@ -91,7 +91,7 @@ std::vector<PairRecord<D>> DemSolver<D>::pair_records() const {
 template <int D>
 int DemSolver<D>::checkpoint_row_width() const {
   constexpr int h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
-  return static_cast<int>(walls_c_.size()) * (h + (rolling_ ? sp : 0)) + (ext_ ? D : 0) + D;
+  return static_cast<int>(walls_c_.size() + bodies_c_.size()) * (h + (rolling_ ? sp : 0)) + (ext_ ? D : 0) + D;
 }
 
 template <int D>
@@ -102,10 +102,11 @@ void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
   };
   const auto& xb = nl_.build_positions();
   for (std::size_t i = 0; i < owned(); ++i) {
-    for (const auto& w : walls_c_) {
-      put(w.hist[i]);
-      if (rolling_) put(w.roll[i]);
-    }
+    for (const auto* stores : {&walls_c_, &bodies_c_})
+      for (const auto& w : *stores) {
+        put(w.hist[i]);
+        if (rolling_) put(w.roll[i]);
+      }
     if (ext_) put(f_ext_[i]);
     put(xb[i]);
   }
@@ -132,29 +133,35 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
   w.array("dem/contacts/records/history", hist);
   if (rolling_) w.array("dem/contacts/records/rolling", roll);
   // Rows of checkpoint_row_width() doubles per particle, by id: the wall
-  // springs, the held drag (with gas), then the position at the last
-  // neighbor-list build.
+  // springs, the body springs, the held drag (with gas), then the position
+  // at the last neighbor-list build.
   const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
-  const std::size_t we = ext_ ? D : 0;
   std::vector<Vec<D>> xb(n), fe(ext_ ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
     std::memcpy(&xb[i], wall_rows.data() + i * width + width - D, sizeof(Vec<D>));
     if (ext_) std::memcpy(&fe[i], wall_rows.data() + i * width + width - 2 * D, sizeof(Vec<D>));
   }
   w.array("dem/neighbor/build_positions", xb);
-  for (std::size_t k = 0; k < walls_c_.size(); ++k) {
+  const std::size_t nw = walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
+  const std::size_t per = h + (rolling_ ? sizeof(Spin<D>) / sizeof(double) : 0);
+  for (std::size_t k = 0; k < nw + bodies_c_.size(); ++k) {  // the walls', then the bodies' springs
     ContactStore<D> store;
     store.assign(n, rolling_);
-    const std::size_t per = (width - we - D) / walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
     for (std::size_t i = 0; i < n; ++i) {
       const double* row = wall_rows.data() + i * width + k * per;
       std::memcpy(&store.hist[i], row, sizeof(store.hist[i]));
       if (rolling_) std::memcpy(&store.roll[i], row + h, sizeof(store.roll[i]));
     }
-    save_store(w, "dem/contacts/wall_" + std::to_string(k) + "/", store);
+    if (k < nw) {
+      save_store(w, "dem/contacts/wall_" + std::to_string(k) + "/", store);
+    } else {
+      const std::string at = "dem/bodies/" + std::to_string(k - nw) + "/";
+      save_store(w, at, store);
+      w.array(at + "candidates", std::vector<std::uint32_t>{});  // searched afresh at the resume
+    }
   }
-  w.array("dem/bodies/search_position", std::vector<Vec<D>>{});
-  w.array("dem/bodies/search_rotation", std::vector<double>{});
+  w.array("dem/bodies/search_position", body_cand_pos_);
+  w.array("dem/bodies/search_rotation", body_cand_angle_);
   w.array("dem/external_force", fe);
   save_wall_loads(w, loads);
 }
@@ -193,9 +200,11 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
           records.push_back({all.id[i], all.id[partner[k]], pairs.hist[k], rolling_ ? pairs.roll[k] : spin_zero<D>()});
       }
   }
-  std::vector<ContactStore<D>> walls(walls_c_.size());
+  std::vector<ContactStore<D>> walls(walls_c_.size()), bodies(bodies_c_.size());
   for (std::size_t k = 0; k < walls.size(); ++k)
     load_store(r, "dem/contacts/wall_" + std::to_string(k) + "/", walls[k], n_all, rolling_);
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    load_store(r, "dem/bodies/" + std::to_string(b) + "/", bodies[b], n_all, rolling_);
   // The list is built where the run built its last one (the positions at
   // that build, as the slabs were then), so that the next rebuild and the
   // wrapping of periodic positions fall at the same steps as without the
@@ -227,14 +236,15 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
     f_ext_.resize(rows.size());
     for (std::size_t q = 0; q < rows.size(); ++q) f_ext_[q] = fe[rows[q]];
   }
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    ContactStore<D>& c = walls_c_[k];
-    c.assign(rows.size(), rolling_);
-    for (std::size_t q = 0; q < rows.size(); ++q) {
-      c.hist[q] = walls[k].hist[rows[q]];
-      if (rolling_) c.roll[q] = walls[k].roll[rows[q]];
+  for (auto [from, to] : {std::pair{&walls, &walls_c_}, std::pair{&bodies, &bodies_c_}})
+    for (std::size_t k = 0; k < from->size(); ++k) {
+      ContactStore<D>& c = (*to)[k];
+      c.assign(rows.size(), rolling_);
+      for (std::size_t q = 0; q < rows.size(); ++q) {
+        c.hist[q] = (*from)[k].hist[rows[q]];
+        if (rolling_) c.roll[q] = (*from)[k].roll[rows[q]];
+      }
     }
-  }
   steps_ = static_cast<std::uint64_t>(r.integer("dem/steps"));
   if (r.has("dem/walls/force")) {
     std::vector<Vec<D>> wf, wi;
@@ -255,7 +265,6 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
 template <int D>
 void DemSolver<D>::load_state(const StateReader& r) {
   if (halo_ || r.has("dem/contacts/records/ids")) {
-    if (bodies_) r.fail("a checkpoint with bodies is read on one rank only, and only if written on one");
     load_rebuilt(r);
     return;
   }

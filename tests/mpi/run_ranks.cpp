@@ -95,11 +95,11 @@ TEST_CASE("2 and 4 ranks write the probes, frames and report of one rank", "[mpi
 }
 
 TEST_CASE("on more than one rank, what is not divided yet is refused once, with exit 2", "[mpi][run]") {
-  const std::string bodies = std::string(IBDEM_TEST_DATA) + "/restart/restart_2d.toml";
-  const auto g = mpirun(2, "run " + bodies + " --out " + ibdem::test::fresh_dir("mpi_run", "bodies") + " --quiet");
+  const std::string gas_alone = std::string(IBDEM_SOURCE_DIR) + "/scenes/cylinder_crossflow_2d.toml";
+  const auto g = mpirun(2, "run " + gas_alone + " --out " + ibdem::test::fresh_dir("mpi_run", "gas_alone") + " --quiet");
   INFO(g.out);
   CHECK(g.code == 2);
-  CHECK(g.out.find("[[bodies]] is not divided between MPI ranks yet") != std::string::npos);
+  CHECK(g.out.find("a scene of the gas alone is not divided between MPI ranks yet") != std::string::npos);
   const std::string dir = ibdem::test::fresh_dir("mpi_run", "resume");
   const auto r = mpirun(2, "run " + kBed + " --out " + dir + " --resume");  // nothing to resume
   INFO(r.out);
@@ -171,39 +171,33 @@ TEST_CASE("a checkpoint of one rank count resumes on another, to round-off", "[m
   }
 }
 
-// With gas (tests/mpi/bed_2d_gas.toml: 600 spheres in a 2-D bed, a 24 x 30
-// grid, inflow ramping to 0.2 m/s over 2 ms, the bed bubbling after): the
-// particles divided, the gas whole on every rank with the void fraction and
-// drag sums of all ranks (gas_particle_coupling.hpp). The bed is settled
-// once on one rank and checkpointed at 0.2 ms; that checkpoint continues
-// on 1, 2 and 4 ranks, and on 2 ranks to 1 ms then on 1 rank to the end
-// (the held drag travels in the gathered checkpoint). Settling itself on
-// several ranks is not compared here: 53,000 steps of pluviation amplify the
-// round-off of the force sums to a third of a diameter (chaos), while the
-// same bed settles alike on any rank count.
-// Tolerances: every traced position within 1e-9 m of one rank's over the
-// whole 8,200 steps (the issue's figure; measured 3e-10 on 2 ranks, 5e-10
-// on 4); the gas probes (pressure, density, velocity, void fraction at two
-// points) and the bed's pressure drop within 1e-9 of each column's largest
-// value up to 2 ms (4,100 DEM steps after the resume; measured at most
-// 2.6e-10, the small sideways gas velocity on 4 ranks; the pressure drop
-// 2.4e-12), where the bed starts to bubble and the difference grows
-// chaotically (at 4 ms: pressure drop 5e-7, sideways velocity 1e-4);
-// series.pvd and the frame count exactly.
-TEST_CASE("with gas, a settled bed continued on 2 and 4 ranks follows one rank to round-off", "[mpi][run][gas]") {
-  const std::string scene = std::string(IBDEM_TEST_DATA) + "/mpi/bed_2d_gas.toml";
+// A scene settled on one rank and checkpointed at 0.2 ms, continued on 1,
+// 2 and 4 ranks, and on 2 ranks to 1 ms then on 1 rank to the end: each
+// against the one-rank continuation. Traced positions within 1e-9 m (the
+// issue's figure) up to `moved_until`; the gas and body columns of `probes`
+// within 1e-9 of each column's largest value up to `until`; the probes of
+// `exact` equal in every printed digit over the whole run; series.pvd and
+// the frame count exactly. Prints what it measured after `until` too.
+struct ProbeColumns {
+  const char* file;
+  std::vector<const char*> cols;
+};
+
+void continued_on_ranks(const std::string& scene, const std::string& tag, double moved_until, double until,
+                        std::size_t samples,
+                        std::size_t traced, const std::vector<ProbeColumns>& probes,
+                        const std::vector<const char*>& exact) {
   const std::string opts = " --quiet --threads 1";
-  const std::string start = ibdem::test::fresh_dir("mpi_run", "gas_start");
+  const std::string start = ibdem::test::fresh_dir("mpi_run", tag + "_start");
   const auto s0 = run_ibdem("run " + scene + " --out " + start + opts + " --end-time 2e-4");
   INFO(s0.out);
   REQUIRE(s0.code == 0);
   auto copy_of_start = [&](const std::string& name) {
-    const std::string dir = ibdem::test::fresh_dir("mpi_run", name);
-    fs::remove_all(dir);
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", tag + "_" + name);
     fs::copy(start, dir, fs::copy_options::recursive);
     return dir;
   };
-  const std::string one = copy_of_start("gas_1");
+  const std::string one = copy_of_start("1");
   const auto r1 = run_ibdem("run " + scene + " --out " + one + opts + " --resume");
   INFO(r1.out);
   REQUIRE(r1.code == 0);
@@ -211,52 +205,89 @@ TEST_CASE("with gas, a settled bed continued on 2 and 4 ranks follows one rank t
     std::string name;
     std::vector<int> ranks;  // the rank count of each leg; a leg but the last ends at 1 ms
   };
-  for (const Case& c : {Case{"gas_2", {2}}, Case{"gas_4", {4}}, Case{"gas_2_1", {2, 1}}}) {
+  for (const Case& c : {Case{"2", {2}}, Case{"4", {4}}, Case{"2_1", {2, 1}}}) {
     const std::string dir = copy_of_start(c.name);
     for (std::size_t leg = 0; leg < c.ranks.size(); ++leg) {
       const int np = c.ranks[leg];
       const std::string args = "run " + scene + " --out " + dir + opts + " --resume" +
                                (leg + 1 < c.ranks.size() ? " --end-time 1e-3" : "");
       const auto r = np == 1 ? run_ibdem(args) : mpirun(np, args);
-      INFO(c.name << " leg " << leg << ": " << r.out);
+      INFO(tag << " " << c.name << " leg " << leg << ": " << r.out);
       REQUIRE(r.code == 0);
     }
+    const std::string name = tag + " " + c.name;
     CHECK(report_value(dir, "ranks") == std::to_string(c.ranks.back()));
     CHECK(report_value(dir, "frames") == report_value(one, "frames"));
     CHECK(slurp(fs::path(dir) / "series.pvd") == slurp(fs::path(one) / "series.pvd"));
     const auto ta = read_csv(one + "/probes/tracer.csv"), tb = read_csv(dir + "/probes/tracer.csv");
     REQUIRE(ta.size() == tb.size());
-    REQUIRE(ta.size() == 21 * 5);
-    double dx = 0;
+    REQUIRE(ta.size() == samples * traced);
+    double dx = 0, dx_late = 0;
     for (std::size_t k = 0; k < ta.size(); ++k) {
       REQUIRE(ta[k].at("id") == tb[k].at("id"));
-      for (const char* col : {"x", "y"}) dx = std::max(dx, std::abs(num(ta[k], col) - num(tb[k], col)));
+      double& worst = num(ta[k], "t") <= moved_until ? dx : dx_late;
+      for (const char* col : {"x", "y"}) worst = std::max(worst, std::abs(num(ta[k], col) - num(tb[k], col)));
     }
-    UNSCOPED_INFO(c.name << ": largest position difference " << dx << " m");
+    UNSCOPED_INFO(name << " ranks: largest position difference " << dx << " m to " << moved_until << " s, " << dx_late
+                       << " m after");
     CHECK(dx < 1e-9);
-    struct Probe {
-      const char* file;
-      std::vector<const char*> cols;
-    };
-    for (const Probe& pr : {Probe{"dp", {"dp"}}, Probe{"gas_low", {"p", "rho", "ux", "uy", "void_fraction"}},
-                            Probe{"gas_high", {"p", "rho", "ux", "uy", "void_fraction"}}}) {
+    for (const ProbeColumns& pr : probes) {
       const auto a = read_csv(one + "/probes/" + pr.file + ".csv"), b = read_csv(dir + "/probes/" + pr.file + ".csv");
       REQUIRE(a.size() == b.size());
-      REQUIRE(a.size() == 21);
+      REQUIRE(a.size() >= samples);
       for (const char* col : pr.cols) {
         double scale = 0, early = 0, late = 0;
         for (std::size_t k = 0; k < a.size(); ++k) scale = std::max(scale, std::abs(num(a[k], col)));
         for (std::size_t k = 0; k < a.size(); ++k) {
           REQUIRE(num(a[k], "t") == num(b[k], "t"));
-          const double d = std::abs(num(a[k], col) - num(b[k], col)) / scale;
-          double& worst = num(a[k], "t") <= 2.01e-3 ? early : late;
-          worst = std::max(worst, d);
+          double& worst = num(a[k], "t") <= until ? early : late;
+          worst = std::max(worst, std::abs(num(a[k], col) - num(b[k], col)) / scale);
         }
-        UNSCOPED_INFO(c.name << ": " << pr.file << " " << col << " " << early << " of its largest to 2 ms, " << late
-                             << " after");
+        UNSCOPED_INFO(name << " ranks: " << pr.file << " " << col << " " << early << " of its largest to " << until
+                           << " s, " << late << " after");
         CHECK(scale > 0);
         CHECK(early <= 1e-9);
       }
     }
+    for (const char* file : exact)
+      CHECK(slurp(fs::path(dir) / "probes" / (std::string(file) + ".csv")) ==
+            slurp(fs::path(one) / "probes" / (std::string(file) + ".csv")));
   }
+}
+
+// With gas (tests/mpi/bed_2d_gas.toml: 600 spheres in a 2-D bed periodic
+// along x, a 24 x 30 grid, inflow ramping to 0.2 m/s over 2 ms, the bed
+// bubbling after): the particles divided, the gas whole on every rank with
+// the void fraction and drag sums of all ranks (gas_particle_coupling.hpp);
+// the held drag travels with its particle and in the gathered checkpoint
+// (2 -> 1). Settling itself on several ranks is not compared here: 53,000
+// steps of pluviation amplify the round-off of the force sums to a third
+// of a diameter (chaos). Measured: positions within 3.2e-10 m (2 ranks) and
+// 4.7e-10 m (4) over all 8,200 steps; the gas probes within 2.6e-10 of
+// their largest to 2 ms (the small sideways velocity on 4 ranks; the
+// pressure drop 2.4e-12), where the bed starts to bubble and differences
+// grow chaotically (at 4 ms: pressure drop 5e-7, sideways velocity 1e-4).
+TEST_CASE("with gas, a settled bed continued on 2 and 4 ranks follows one rank to round-off", "[mpi][run][gas]") {
+  const std::vector<const char*> gas = {"p", "rho", "ux", "uy", "void_fraction"};
+  continued_on_ranks(std::string(IBDEM_TEST_DATA) + "/mpi/bed_2d_gas.toml", "gas", 4.1e-3, 2.01e-3, 21, 5,
+                     {{"dp", {"dp"}}, {"gas_low", gas}, {"gas_high", gas}}, {});
+}
+
+// With bodies and gas (tests/restart/restart_2d.toml: 400 spheres, a tube
+// oscillating sideways through the bed at 100 Hz, a free disc falling onto
+// it, inflow ramping to 0.2 m/s): the bodies whole on every rank, the
+// particles' contact forces on them summed over the ranks each step (so the
+// free disc moves alike everywhere), the body springs travelling with their
+// particle and in the gathered checkpoint. Measured to 2 ms (4,100 DEM
+// steps after the resume): traced positions within 1e-14 m, the pressure drop within 2e-11 of its largest on 4 ranks, the
+// disc's pose, speed and gas force within 1e-10; the annulus void fraction
+// and residence index probes identical over the whole run. After 2 ms the
+// stirred bed amplifies the round-off (at 4 ms: positions 2.6e-9 m,
+// pressure drop 9e-4 of its largest): chaos, as in docs/parallel.md.
+TEST_CASE("with bodies, a bed stirred by a tube continued on 2 and 4 ranks follows one rank to round-off",
+          "[mpi][run][bodies]") {
+  continued_on_ranks(std::string(IBDEM_TEST_DATA) + "/restart/restart_2d.toml", "bodies", 2.01e-3, 2.01e-3, 21, 2,
+                     {{"dp", {"dp"}},
+                      {"disc", {"x", "y", "vx", "vy", "omega_z", "force_gas_x", "force_gas_y", "torque_gas_z"}}},
+                     {"annulus", "residence"});
 }
