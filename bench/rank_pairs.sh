@@ -8,6 +8,7 @@
 #
 #   bash bench/rank_pairs.sh SCENE.toml [REPEATS]
 #   bash bench/rank_pairs.sh ../shared/bench/ibdem/w1.toml 5
+#   IBDEM_ARGS="--set gas.time_step=1e-6" bash bench/rank_pairs.sh bench/w2_gas.toml 3
 #
 # Run it on an otherwise idle machine (2 cores: the 2-way runs use both).
 set -euo pipefail
@@ -21,9 +22,9 @@ run() {  # name ranks threads -> "loop_rate whole_wall"
   local d="$work/$1" t0 t1
   t0=$(date +%s.%N)
   if [ "$2" = 1 ]; then
-    "$ibdem" run "$scene" --out "$d" --overwrite --threads "$3" --quiet > "$d.log" 2>&1
+    "$ibdem" run "$scene" --out "$d" --overwrite --threads "$3" --quiet ${IBDEM_ARGS:-} > "$d.log" 2>&1
   else
-    mpirun --oversubscribe --bind-to core -np "$2" "$ibdem" run "$scene" --out "$d" --overwrite --threads "$3" --quiet > "$d.log" 2>&1
+    mpirun --oversubscribe --bind-to core -np "$2" "$ibdem" run "$scene" --out "$d" --overwrite --threads "$3" --quiet ${IBDEM_ARGS:-} > "$d.log" 2>&1
   fi
   t1=$(date +%s.%N)
   python3 -c "import json;r=json.load(open('$d/report.json'));print(r['particle_steps_per_second'], $t1 - $t0)"
