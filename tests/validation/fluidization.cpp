@@ -17,6 +17,8 @@
 //      (docs/reference-data.md), and the ratio printed: Wen & Yu is a 3-D
 //      correlation (eps_mf near 0.38-0.40), while this 2-D slab bed packs
 //      at eps_e near 0.44, where U_mf by Di Felice is about twice as high.
+//    The same ramp under [gas] void_fraction_2d = "hoomans" (issue 21):
+//    the same two checks at that model's packed eps_e.
 // 2. The paper's bed (scenes/fluidized_bed_2d.toml, 50 mm/s, 10,000
 //    particles) must bubble: at mid-bed height the void fraction swings
 //    between the emulsion (below 0.6) and bubbles (above 0.8).
@@ -85,11 +87,12 @@ double di_felice_umf(double eps, double d, double rho_p, double rho_f, double mu
   return 0.5 * (lo + hi);
 }
 
-}  // namespace
 
-TEST_CASE("minimum fluidization and the fluidized plateau", "[validation][gas]") {
-  run(std::string(IBDEM_TEST_DATA) + "/validation/umf_ramp_2d.toml", "validation/umf_ramp_2d");
-  const auto rows = test::read_csv("validation/umf_ramp_2d/probes/bed_dp.csv");
+// The ramp of part 1 under one 2-D void fraction model ([gas]
+// void_fraction_2d, docs/gas.md), run into validation/<out>.
+void umf_ramp(const std::string& model, const std::string& out) {
+  run(std::string(IBDEM_TEST_DATA) + "/validation/umf_ramp_2d.toml", out, "--set gas.void_fraction_2d=" + model);
+  const auto rows = test::read_csv(out + "/probes/bed_dp.csv");
   // Weight per area of the 2,500 particles (2-D slab: width 3 mm x depth 100 um), buoyancy removed.
   const double m = 2500 * 2500.0 * M_PI / 6 * 1e-12, rho_f = 1.2;
   const double WA = m * 9.81 * (1 - rho_f / 2500.0) / (0.003 * 100e-6);
@@ -115,14 +118,28 @@ TEST_CASE("minimum fluidization and the fluidized plateau", "[validation][gas]")
   const double slope = sup / su2, Umf = WA / slope;
   plateau /= n_plateau;
   // The packed bed: cells between 1 mm and 6 mm (the bed is about 8 mm high).
-  const double eps = mean_void_fraction("validation/umf_ramp_2d/frames/gas_000000.vti", 1e-3, 6e-3);
+  const double eps = mean_void_fraction(out + "/frames/gas_000000.vti", 1e-3, 6e-3);
   const double Umf_df = di_felice_umf(eps, 100e-6, 2500, rho_f, 1.8e-5);
-  std::printf("weight per area %.2f Pa; packed slope %.1f Pa/(m/s); U_mf %.2f mm/s; packed eps_e %.4f -> Di Felice "
+  std::printf("void_fraction_2d = %s: weight per area %.2f Pa; packed slope %.1f Pa/(m/s); U_mf %.2f mm/s; packed eps_e %.4f -> Di Felice "
               "U_mf %.2f mm/s (ratio %.3f); Wen & Yu 8.24 mm/s (ratio %.2f); plateau at 25 mm/s %.2f Pa (%.4f of "
               "W/A)\n",
-              WA, slope, Umf * 1e3, eps, Umf_df * 1e3, Umf / Umf_df, Umf / 8.24e-3, plateau, plateau / WA);
+              model.c_str(), WA, slope, Umf * 1e3, eps, Umf_df * 1e3, Umf / Umf_df, Umf / 8.24e-3, plateau, plateau / WA);
   CHECK(plateau == Approx(WA).epsilon(0.03));
   CHECK(Umf == Approx(Umf_df).epsilon(0.10));
+}
+
+}  // namespace
+
+TEST_CASE("minimum fluidization and the fluidized plateau", "[validation][gas]") {
+  umf_ramp("slab", "validation/umf_ramp_2d");
+}
+
+// The same bed with the void fraction from the discs' area fraction turned
+// 3-D (Hoomans et al. 1996): the packed bed's eps_e is lower than the
+// slab's 0.44, so U_mf falls towards Wen & Yu's 3-D 8.24 mm/s (issue 21,
+// item 2); the same two checks, against Di Felice at this eps_e.
+TEST_CASE("minimum fluidization under the Hoomans 2-D void fraction", "[validation][gas]") {
+  umf_ramp("hoomans", "validation/umf_ramp_2d_hoomans");
 }
 
 TEST_CASE("the paper's bed bubbles", "[validation][gas]") {
