@@ -141,6 +141,14 @@ foreach(np 1 2 4)
   set_tests_properties(mpi_dem_decomposition_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
 endforeach()
+# The gas-particle coupling with the particles divided, against one process.
+ibdem_test(mpi_coupling_ranks SOURCES mpi/coupling_ranks.cpp NO_CTEST)
+foreach(np 1 2 4)
+  add_test(NAME mpi_coupling_ranks_${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_coupling_ranks>)
+  set_tests_properties(mpi_coupling_ranks_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 300
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+endforeach()
 # `mpirun -np 2 / 4 ibdem run` against one rank (it calls mpirun itself).
 ibdem_test(mpi_run_ranks SOURCES mpi/run_ranks.cpp TIMEOUT 900)
 set_tests_properties(mpi_run_ranks PROPERTIES LABELS "default;mpi")
