@@ -132,23 +132,21 @@ ibdem_test(regression_run_safety SOURCES regression/run_safety.cpp TIMEOUT 600)
 add_dependencies(regression_run_safety ibdem)
 ibdem_test(unit_placed_shape SOURCES unit/placed_shape.cpp LIBS ibdem_geometry)
 
-# MPI (issue 19): the DEM divided between 1, 2 and 4 ranks against one
-# process, under mpirun (--oversubscribe: the 2-core CI machine; as root).
-ibdem_test(mpi_dem_decomposition SOURCES mpi/dem_decomposition.cpp NO_CTEST)
-foreach(np 1 2 4)
-  add_test(NAME mpi_dem_decomposition_${np}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_dem_decomposition>)
-  set_tests_properties(mpi_dem_decomposition_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 600
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
-endforeach()
+# MPI (issue 19): Catch2 programs run under mpirun on 1, 2 and 4 ranks
+# (--oversubscribe: the 2-core CI machine; as root), as NAME_1, NAME_2, NAME_4.
+function(ibdem_mpi_test name source)
+  ibdem_test(${name} SOURCES ${source} NO_CTEST)
+  foreach(np 1 2 4)
+    add_test(NAME ${name}_${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:${name}>)
+    set_tests_properties(${name}_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 600
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+endfunction()
+# The DEM divided between ranks against one process.
+ibdem_mpi_test(mpi_dem_decomposition mpi/dem_decomposition.cpp)
 # The gas-particle coupling with the particles divided, against one process.
-ibdem_test(mpi_coupling_ranks SOURCES mpi/coupling_ranks.cpp NO_CTEST)
-foreach(np 1 2 4)
-  add_test(NAME mpi_coupling_ranks_${np}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_coupling_ranks>)
-  set_tests_properties(mpi_coupling_ranks_${np} PROPERTIES LABELS "default;mpi" TIMEOUT 300
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
-endforeach()
+ibdem_mpi_test(mpi_coupling_ranks mpi/coupling_ranks.cpp)
 # `mpirun -np 2 / 4 ibdem run` against one rank (it calls mpirun itself).
 ibdem_test(mpi_run_ranks SOURCES mpi/run_ranks.cpp TIMEOUT 900)
 set_tests_properties(mpi_run_ranks PROPERTIES LABELS "default;mpi")
