@@ -90,7 +90,9 @@ double di_felice_umf(double eps, double d, double rho_p, double rho_f, double mu
 
 // The ramp of part 1 under one 2-D void fraction model ([gas]
 // void_fraction_2d, docs/gas.md), run into validation/<out>.
-void umf_ramp(const std::string& model, const std::string& out) {
+// With `plateau_is_weight`, the fluidized plateau must carry the weight
+// (the slab model: eps_e + the spheres' volume fraction = 1 in every cell).
+void umf_ramp(const std::string& model, const std::string& out, bool plateau_is_weight) {
   run(std::string(IBDEM_TEST_DATA) + "/validation/umf_ramp_2d.toml", out, "--set gas.void_fraction_2d=" + model);
   const auto rows = test::read_csv(out + "/probes/bed_dp.csv");
   // Weight per area of the 2,500 particles (2-D slab: width 3 mm x depth 100 um), buoyancy removed.
@@ -124,22 +126,27 @@ void umf_ramp(const std::string& model, const std::string& out) {
               "U_mf %.2f mm/s (ratio %.3f); Wen & Yu 8.24 mm/s (ratio %.2f); plateau at 25 mm/s %.2f Pa (%.4f of "
               "W/A)\n",
               model.c_str(), WA, slope, Umf * 1e3, eps, Umf_df * 1e3, Umf / Umf_df, Umf / 8.24e-3, plateau, plateau / WA);
-  CHECK(plateau == Approx(WA).epsilon(0.03));
+  if (plateau_is_weight) CHECK(plateau == Approx(WA).epsilon(0.03));
   CHECK(Umf == Approx(Umf_df).epsilon(0.10));
 }
 
 }  // namespace
 
 TEST_CASE("minimum fluidization and the fluidized plateau", "[validation][gas]") {
-  umf_ramp("slab", "validation/umf_ramp_2d");
+  umf_ramp("slab", "validation/umf_ramp_2d", true);
 }
 
 // The same bed with the void fraction from the discs' area fraction turned
 // 3-D (Hoomans et al. 1996): the packed bed's eps_e is lower than the
-// slab's 0.44, so U_mf falls towards Wen & Yu's 3-D 8.24 mm/s (issue 21,
-// item 2); the same two checks, against Di Felice at this eps_e.
+// slab's 0.44 (measured 0.340), so U_mf falls (measured 4.76 mm/s, 0.58 of
+// Wen & Yu's 8.24; Di Felice at 0.340: 4.76, ratio 1.001): U_mf against
+// Di Felice at this eps_e, 10 %. The plateau is printed, not checked: the
+// gas's eps_e (Eq. 19's eps_e grad p) no longer complements the volume of
+// the spheres whose pressure force Eq. 3 takes (V_p grad p), so a column
+// at rest carries W / <eps_e + phi_spheres>, not W (measured 1.052 W/A at
+// 25 mm/s; docs/gas.md).
 TEST_CASE("minimum fluidization under the Hoomans 2-D void fraction", "[validation][gas]") {
-  umf_ramp("hoomans", "validation/umf_ramp_2d_hoomans");
+  umf_ramp("hoomans", "validation/umf_ramp_2d_hoomans", false);
 }
 
 TEST_CASE("the paper's bed bubbles", "[validation][gas]") {
