@@ -69,6 +69,10 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
         .num("mass_initial", rec.gas_mass0)
         .num("mass_final", gas->total_mass());
     if (s.gas->has_drive()) gas_json.num("drive_pressure_gradient", gas->drive_gradient());
+    if (const auto* c = sim.coupling()) {  // cells held at the 0.05 floor, at worst in one gas step of this run
+      gas_json.integer("void_fraction_floor_cells_max", static_cast<std::int64_t>(c->max_floored_cells()));
+      if (sim.ibm()) gas_json.integer("real_void_fraction_floor_cells_max", static_cast<std::int64_t>(c->max_real_floored_cells()));
+    }
     if (gst.unconverged > 0)
       warnings.push_back(std::to_string(gst.unconverged) + " gas steps ended the SIMPLE loop above [gas] tolerance " +
                          "(largest residual " + std::to_string(gst.max_residual) + "); raise max_iterations");

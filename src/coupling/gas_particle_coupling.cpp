@@ -58,6 +58,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
     if (e < eps_floor_) ++floored_;
     eps_[c] = std::max(e, eps_floor_);
   }
+  max_floored_ = std::max(max_floored_, floored_);
   return eps_;
 }
 
@@ -76,6 +77,12 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
       const double al = std::min((*alpha_)[c], 0.95);
       eps_real_[c] = std::clamp((eps_[c] - al) / (1 - al), eps_floor_, 1.0);
     }
+    real_floored_ = 0;
+    for (std::size_t c : cells_) {
+      const double al = std::min((*alpha_)[c], 0.95);
+      if ((eps_[c] - al) / (1 - al) < eps_floor_) ++real_floored_;
+    }
+    max_real_floored_ = std::max(max_real_floored_, real_floored_);
     eps_ptr = &eps_real_;
   }
   const auto& eps = *eps_ptr;

@@ -116,6 +116,7 @@ class Simulation {
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
   const GasSolver<D>* gas() const { return gas_ ? gas_.get() : nullptr; }
   GasParticleCoupling<D>* coupling() { return coupling_ ? coupling_.get() : nullptr; }
+  const GasParticleCoupling<D>* coupling() const { return coupling_ ? coupling_.get() : nullptr; }
   std::vector<RigidBody<D>>& bodies() { return bodies_; }
   const std::vector<RigidBody<D>>& bodies() const { return bodies_; }
   ImmersedBoundary<D>* ibm() { return ibm_ ? ibm_.get() : nullptr; }

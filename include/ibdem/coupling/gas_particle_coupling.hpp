@@ -78,6 +78,13 @@ class GasParticleCoupling {
   // cells smaller than particles): counted, and held at the floor.
   std::size_t floored_cells() const { return floored_; }
   double min_raw_void_fraction() const { return min_raw_; }
+  // With bodies: interior cells whose real void fraction (Eq. 20) fell
+  // below the floor at the last deposit_drag(), held there (issue 21:
+  // particle volume spread into cells a body fills). The largest counts
+  // of either kind since this object was made (report.json).
+  std::size_t real_floored_cells() const { return real_floored_; }
+  std::size_t max_floored_cells() const { return max_floored_; }
+  std::size_t max_real_floored_cells() const { return max_real_floored_; }
 
  private:
   GasGrid<D> g_;
@@ -92,7 +99,7 @@ class GasParticleCoupling {
   std::vector<double> beta_;
   std::vector<Vec<D>> v_dep_, drag_;
   FaceFields<D> B_, S_;
-  std::size_t floored_ = 0;
+  std::size_t floored_ = 0, real_floored_ = 0, max_floored_ = 0, max_real_floored_ = 0;
   double min_raw_ = 1;
   MPI_Comm comm_ = MPI_COMM_NULL;
   // The sum over the ranks of every rank's `field`, on every rank (the same
