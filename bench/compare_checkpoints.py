@@ -46,6 +46,8 @@ def main(a, b):
             worst = []
             for name, x in datasets(fa[top]):
                 y = fb[top][name][...]
+                if x.size == 0:
+                    continue
                 scale = np.abs(x).max()
                 if x.shape != y.shape or scale == 0 or "warm_start" in name or "residual" in name:
                     continue  # the solver's own iterates are not state
