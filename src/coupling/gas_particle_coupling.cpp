@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ibdem/util/mpi_env.hpp"
+
 
 namespace ibdem {
 
@@ -26,16 +28,6 @@ GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragMo
 }
 
 template <int D>
-void GasParticleCoupling<D>::sum_over_ranks(std::vector<double>& field) const {
-  if (comm_ == MPI_COMM_NULL) return;
-  int rank = 0;
-  MPI_Comm_rank(comm_, &rank);
-  const int n = static_cast<int>(field.size());
-  MPI_Reduce(rank == 0 ? MPI_IN_PLACE : field.data(), field.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm_);
-  MPI_Bcast(field.data(), n, MPI_DOUBLE, 0, comm_);
-}
-
-template <int D>
 const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles<D>& p, std::size_t owned) {
   const std::size_t n = owned;
   cell_w_.resize(n);
@@ -48,7 +40,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
     const double v = hoomans_ ? M_PI * r * r : sphere_volume(r);  // a disc's area, or the sphere's volume
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
   }
-  sum_over_ranks(vp);  // the hat weights straddle rank borders: every rank's share
+  if (comm_ != MPI_COMM_NULL) sum_everywhere(comm_, vp);  // the hat weights straddle rank borders
   const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
   floored_ = 0;
   min_raw_ = 1;
@@ -75,14 +67,13 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
     eps_real_.resize(g_.total);
     for (std::size_t c = 0; c < g_.total; ++c) {
       const double al = std::min((*alpha_)[c], 0.95);
-      eps_real_[c] = std::clamp((eps_[c] - al) / (1 - al), eps_floor_, 1.0);
+      eps_real_[c] = (eps_[c] - al) / (1 - al);
     }
     real_floored_ = 0;
-    for (std::size_t c : cells_) {
-      const double al = std::min((*alpha_)[c], 0.95);
-      if ((eps_[c] - al) / (1 - al) < eps_floor_) ++real_floored_;
-    }
+    for (std::size_t c : cells_)
+      if (eps_real_[c] < eps_floor_) ++real_floored_;
     max_real_floored_ = std::max(max_real_floored_, real_floored_);
+    for (double& e : eps_real_) e = std::clamp(e, eps_floor_, 1.0);
     eps_ptr = &eps_real_;
   }
   const auto& eps = *eps_ptr;
@@ -114,8 +105,10 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
         S[st.idx[c]] += wb * v_dep_[i][a];
       }
     }
-    sum_over_ranks(B);
-    sum_over_ranks(S);
+    if (comm_ != MPI_COMM_NULL) {
+      sum_everywhere(comm_, B);
+      sum_everywhere(comm_, S);
+    }
   }
 }
 
@@ -123,7 +116,8 @@ template <int D>
 void GasParticleCoupling<D>::particle_forces(const Particles<D>& p, std::size_t owned, const GasSolver<D>& gas,
                                              std::vector<Vec<D>>& force) {
   const std::size_t n = owned;
-  force.assign(p.size(), Vec<D>::zero());
+  force.resize(p.size());
+  std::fill(force.begin() + static_cast<std::ptrdiff_t>(n), force.end(), Vec<D>::zero());  // ghosts
   drag_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(gas.settings().threads)
   for (std::size_t i = 0; i < n; ++i) {

@@ -9,13 +9,14 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstring>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "contact_response.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/mpi_env.hpp"
 
 namespace ibdem {
 
@@ -482,8 +483,7 @@ void DemSolver<D>::sum_body_forces(int nthreads) {
   }
   if (!halo_) return;
   // Every rank's particles push the body: the sums over the ranks, the same
-  // bits on every rank (summed on rank 0, broadcast), so that a free body
-  // moves alike everywhere.
+  // bits on every rank, so that a free body moves alike everywhere.
   constexpr int w = D + static_cast<int>(sizeof(Spin<D>) / sizeof(double));
   std::vector<double> loads;
   loads.reserve(bodies_->size() * w);
@@ -493,10 +493,7 @@ void DemSolver<D>::sum_body_forces(int nthreads) {
     loads.insert(loads.end(), f, f + D);
     loads.insert(loads.end(), t, t + w - D);
   }
-  const MPI_Comm comm = halo_->comm();
-  const int n = static_cast<int>(loads.size());
-  MPI_Reduce(halo_->rank() == 0 ? MPI_IN_PLACE : loads.data(), loads.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm);
-  MPI_Bcast(loads.data(), n, MPI_DOUBLE, 0, comm);
+  sum_everywhere(halo_->comm(), loads);
   for (std::size_t b = 0; b < bodies_->size(); ++b) {
     RigidBody<D>& body = (*bodies_)[b];
     std::memcpy(&body.contact_force, loads.data() + b * w, D * sizeof(double));

@@ -52,4 +52,12 @@ int broadcast(int x) {
   return x;
 }
 
+void sum_everywhere(MPI_Comm comm, std::vector<double>& values) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const int n = static_cast<int>(values.size());
+  MPI_Reduce(rank == 0 ? MPI_IN_PLACE : values.data(), values.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm);
+  MPI_Bcast(values.data(), n, MPI_DOUBLE, 0, comm);
+}
+
 }  // namespace ibdem

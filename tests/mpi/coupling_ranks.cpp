@@ -37,7 +37,7 @@ namespace {
 
 int rank_of(double x, double L, int ranks) { return std::min(ranks - 1, static_cast<int>(x / L * ranks)); }
 
-// The largest difference of a field between the ranks (0: all equal bit for bit).
+// Whether every rank holds the same field, bit for bit.
 bool same_on_every_rank(const std::vector<double>& f) {
   std::vector<double> lo(f), hi(f);
   MPI_Allreduce(MPI_IN_PLACE, lo.data(), static_cast<int>(lo.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);

@@ -102,9 +102,6 @@ class GasParticleCoupling {
   std::size_t floored_ = 0, real_floored_ = 0, max_floored_ = 0, max_real_floored_ = 0;
   double min_raw_ = 1;
   MPI_Comm comm_ = MPI_COMM_NULL;
-  // The sum over the ranks of every rank's `field`, on every rank (the same
-  // bits everywhere: summed on rank 0 and broadcast).
-  void sum_over_ranks(std::vector<double>& field) const;
 };
 
 }  // namespace ibdem

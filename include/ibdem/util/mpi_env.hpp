@@ -1,4 +1,7 @@
 #pragma once
+#include <mpi.h>
+
+#include <vector>
 // MPI, for hypre's solvers and the ranks of a run: started on first use (a
 // plain `ibdem run` of a scene with gas is a singleton MPI process; under
 // mpirun, one rank of many) with MPI_THREAD_FUNNELED (OpenMP threads make
@@ -16,5 +19,9 @@ int mpi_rank();
 int mpi_ranks();
 // Broadcasts root's x to every rank (x unchanged on one rank).
 int broadcast(int x);
+// Every rank's `values` summed element by element, onto every rank of
+// `comm`: summed on rank 0 and broadcast, so every rank holds the same
+// bits (what replicated state needs; MPI_Allreduce does not promise it).
+void sum_everywhere(MPI_Comm comm, std::vector<double>& values);
 
 }  // namespace ibdem
