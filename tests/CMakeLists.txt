@@ -54,6 +54,7 @@ vtk_module_autoinit(TARGETS unit_vtk_output MODULES VTK::CommonCore VTK::CommonD
 ibdem_test(verification_gas_channel SOURCES verification/gas_channel_flows.cpp TIMEOUT 600)
 ibdem_test(unit_gas_boundaries SOURCES unit/gas_boundaries.cpp)
 ibdem_test(verification_gas_particle_exchange SOURCES verification/gas_particle_exchange.cpp TIMEOUT 600)
+ibdem_test(verification_coupling_at_bodies SOURCES verification/coupling_at_bodies.cpp TIMEOUT 300)
 ibdem_test(verification_settling_sphere SOURCES verification/settling_sphere.cpp LIBS ibdem_app TIMEOUT 900)
 ibdem_test(verification_packed_bed SOURCES verification/packed_bed.cpp LIBS ibdem_app TIMEOUT 900)
 ibdem_test(validation_fluidization SOURCES validation/fluidization.cpp LABEL validation TIMEOUT 7200 LIBS ibdem_io)

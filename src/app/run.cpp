@@ -42,6 +42,38 @@ using Clock = std::chrono::steady_clock;
 
 int thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
 
+// Keys added since 0.4 whose default is not what older builds did: a
+// checkpoint whose resolved scene (which lists every key) lacks one ran with
+// the older behaviour, so that is what it is compared with, and resuming it
+// asks for the key to be set to it.
+struct OlderBehaviour {
+  const char* table;  // the [table] the key goes in
+  const char* line;   // the key as older builds ran
+  std::vector<const char*> needs;  // headers the scene must have for the key to matter
+};
+const std::vector<OlderBehaviour>& older_behaviours() {
+  static const std::vector<OlderBehaviour> t = {
+      {"[gas]", "coupling_at_bodies = \"cell\"", {"[[particles]]", "[[bodies]]"}},  // issue 21: before, whole-cell weights
+  };
+  return t;
+}
+
+std::string with_older_behaviours(std::string text) {
+  for (const auto& o : older_behaviours()) {
+    const std::string key = std::string(o.line).substr(0, std::string(o.line).find(' '));
+    auto has_line = [&](const std::string& l) {
+      return text.rfind(l, 0) == 0 || text.find("\n" + l) != std::string::npos;
+    };
+    bool applies = has_line(o.table) && !has_line(key + " =");
+    for (const char* h : o.needs) applies = applies && has_line(h);
+    if (!applies) continue;
+    const std::size_t at = text.rfind(o.table, 0) == 0 ? 0 : text.find("\n" + std::string(o.table)) + 1;
+    const std::size_t eol = text.find('\n', at);
+    text.insert(eol == std::string::npos ? text.size() : eol + 1, std::string(o.line) + "\n");
+  }
+  return text;
+}
+
 // A checkpoint continues only the scene that wrote it (end_time may change).
 // Floats compare by value: a checkpoint of a build that wrote them with 17
 // digits continues under one that writes them shortest; keys added since,
@@ -57,7 +89,7 @@ void check_same_scene(const Scene& s, const StateReader& r) {
   };
   // The checkpoint's scene resolved again by this build: a key added since
   // (with its default) is then no difference, a value changed by the user is.
-  std::string theirs = r.read_text("run/scene");
+  std::string theirs = with_older_behaviours(r.read_text("run/scene"));
   try {
     theirs = load_scene_text(theirs, s.file).resolved_toml;
   } catch (const InputError&) {  // not a scene this build reads: compared as stored

@@ -150,11 +150,15 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   for (int a = 0; a < 3; ++a) gset.gravity[a] = s_.gravity[a];
   gset.vertical_axis = s_.vertical_axis();
   gset.threads = threads_;
+  const double floor = 0.05;  // the real void fraction's floor (Eq. 20), coupling and gas alike
+  gset.void_floor = floor;
+  gset.interstitial_at_bodies = dem_ && !bodies_.empty() && gs.coupling_at_bodies == atbodies::Model::Fluid;
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
   if (dem_) {
-    coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, 0.05, gs.void_fraction_2d);
+    coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, floor, gs.void_fraction_2d,
+                                                         gs.coupling_at_bodies);
     if (ranks_ > 1) coupling_->set_ranks(dem_->halo()->comm());  // the gas whole on every rank, its sources summed
     dem_->hold_external_force();
   } else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
@@ -163,7 +167,7 @@ void Simulation<D>::make_gas(const StateReader* resume) {
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
     ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
     ibm_->update(bodies_);
-    if (coupling_) coupling_->set_solid_fraction(&ibm_->cell_alpha());
+    if (coupling_) coupling_->set_solid_fraction(&ibm_->cell_alpha(), &ibm_->face_alpha());
   }
   if (resume) {  // the gas as it was; the particles' drag came with the DEM state
     gas_->load_state(*resume);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "ibdem/util/mpi_env.hpp"
 
@@ -17,9 +18,9 @@ inline double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 
 template <int D>
 GasParticleCoupling<D>::GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor,
-                                            void2d::Model void_2d)
+                                            void2d::Model void_2d, atbodies::Model at_bodies)
     : g_(grid), law_(drag), eps_floor_(eps_floor), hoomans_(D == 2 && void_2d == void2d::Model::Hoomans),
-      cells_(grid.interior()) {
+      cells_(grid.interior()), fluid_part_(at_bodies == atbodies::Model::Fluid) {
   eps_.assign(g_.total, 1.0);
   for (int a = 0; a < D; ++a) {
     B_[a].assign(g_.total, 0.0);
@@ -32,10 +33,16 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   const std::size_t n = owned;
   cell_w_.resize(n);
   face_w_.resize(n);
+  const bool fluid = fluid_part_ && alpha_;  // the weights kept out of solid (issue 21)
+  if (fluid && !alpha_faces_) throw std::logic_error("GasParticleCoupling: the fluid part needs the faces' alpha too");
   std::vector<double> vp(g_.total, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     cell_w_[i] = grid_stencil(g_, p.x[i]);
     for (int a = 0; a < D; ++a) face_w_[i][a] = grid_stencil(g_, p.x[i], a);
+    if (fluid) {
+      weight_by_fluid(cell_w_[i], *alpha_);
+      for (int a = 0; a < D; ++a) weight_by_fluid(face_w_[i][a], (*alpha_faces_)[a]);
+    }
     const double r = p.radius[i];
     const double v = hoomans_ ? M_PI * r * r : sphere_volume(r);  // a disc's area, or the sphere's volume
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
@@ -44,6 +51,26 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
   floored_ = 0;
   min_raw_ = 1;
+  if (fluid) {
+    // The particles fill the fluid part (1 - alpha) V_cell: Eq. 20's real
+    // void fraction directly, and eps_e = alpha + (1 - alpha) eps (Eq. 20 inverted).
+    eps_real_.assign(g_.total, 1.0);
+    real_floored_ = 0;
+    for (std::size_t c : cells_) {
+      const double al = (*alpha_)[c];
+      const double solid = vp[c] / (vc * (1 - std::min(al, 0.95)));  // alpha capped as in the drag law
+      const double er = hoomans_ ? void2d::hoomans(1 - solid) : 1 - solid;  // Hoomans et al. 1996, or Eq. 20
+      const double e = al + (1 - al) * er;
+      min_raw_ = std::min(min_raw_, e);
+      if (e < eps_floor_) ++floored_;
+      if (er < eps_floor_) ++real_floored_;
+      eps_real_[c] = std::clamp(er, eps_floor_, 1.0);
+      eps_[c] = al + (1 - al) * eps_real_[c];
+    }
+    max_floored_ = std::max(max_floored_, floored_);
+    max_real_floored_ = std::max(max_real_floored_, real_floored_);
+    return eps_;
+  }
   for (std::size_t c : cells_) {
     const double e = hoomans_ ? void2d::hoomans(1 - vp[c] / vc) : 1 - vp[c] / vc;  // Hoomans et al. 1996, or Eq. 14
     min_raw_ = std::min(min_raw_, e);
@@ -63,7 +90,9 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
   // Eq. 20: the real void fraction (eps_e - alpha) / (1 - alpha) where a
   // body shares the cell; eps_e itself without bodies.
   const std::vector<double>* eps_ptr = &eps_;
-  if (alpha_) {
+  if (alpha_ && fluid_part_) {
+    eps_ptr = &eps_real_;  // void_fraction() took it for the fluid part
+  } else if (alpha_) {
     eps_real_.resize(g_.total);
     for (std::size_t c = 0; c < g_.total; ++c) {
       const double al = std::min((*alpha_)[c], 0.95);

@@ -201,6 +201,33 @@ void GasSolver<D>::rescale_blend() {
 }
 
 template <int D>
+void GasSolver<D>::interstitial_drag() {
+  interstitial_ = bodies_ && s_.interstitial_at_bodies && in_.drag_coefficient && in_.drag_source;
+  if (!interstitial_) return;
+  for (int a = 0; a < D; ++a) {
+    const std::ptrdiff_t sa = g_.stride[a];
+    const auto &B0 = (*in_.drag_coefficient)[a], &S0 = (*in_.drag_source)[a];
+    const auto &al = alpha(a), &bl = blend(a), &U = uobj(a);
+    auto &c = ufc_[a], &e = ufo_[a], &Bi = Bi_[a], &Si = Si_[a];
+    c.assign(g_.total, 1.0);
+    e.assign(g_.total, 0.0);
+    Bi = B0;
+    Si = S0;
+    for (std::size_t f : solved_[a]) {
+      const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
+      const double ag = std::min(al[f], 0.95);  // the coupling's cap of alpha in Eq. 20
+      const double fluid = (1 - ag) * std::clamp((ef - ag) / (1 - ag), s_.void_floor, 1.0);  // eps_e - alpha, floored
+      // Eq. 16 with u = G / (eps_e rho) = (1 - alpha) u* + alpha U (Eq. 21):
+      // u_f = (eps_e u - alpha U) / (eps_e - alpha) = c u* + e.
+      c[f] = ef * (1 - bl[f]) / fluid;
+      e[f] = (ef * bl[f] - ag) * U[f] / fluid;
+      Bi[f] = B0[f] * c[f];
+      Si[f] = S0[f] - B0[f] * e[f];
+    }
+  }
+}
+
+template <int D>
 void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const {
   constexpr int G = GasGrid<D>::kGhost;
   for (int a = 0; a < D; ++a) {
@@ -298,12 +325,14 @@ const GasStepStats& GasSolver<D>::step(const GasStepInput<D>& in) {
     throw std::logic_error("GasSolver::step: body inputs must match the solver's construction");
   in_ = in;
   rescale_blend();
+  interstitial_ = false;
   const std::vector<double>& eps_e = *in.void_fraction;
   stats_ = {};
   eps_old_ = eps_;
   mass_old_ = mass_;
   for (std::size_t c : cells_) eps_[c] = eps_e[c];
   fill_cell_ghosts(eps_, false);
+  interstitial_drag();
   for (int a = 0; a < D; ++a) Gn_[a] = G_[a];
 
   auto t0 = Clock::now();
@@ -400,7 +429,7 @@ void GasSolver<D>::predict_fluxes() {
         const double al = blend(a)[f], U = uobj(a)[f];
         const double gstar = d * base;
         G_[a][f] = (1 - al) * gstar + al * mf * U;
-        uf_[a][f] = gstar / mf;
+        uf_[a][f] = interstitial_ ? ufc_[a][f] * gstar / mf + ufo_[a][f] : gstar / mf;  // Eq. 16
         fprime_[a][f] = al * (mf * U - gstar) / dt;
         dfac_[a][f] = (1 - al) * d * ef * dt / ha;  // dG / d(p_L - p_U)
       } else {

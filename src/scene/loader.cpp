@@ -400,6 +400,9 @@ class Loader {
       if (v2 == m.name) g.void_fraction_2d = m.model;
     if (s.dimensions == 3 && g.void_fraction_2d != void2d::Model::Slab)
       r.fail("void_fraction_2d", "applies only to 2-D scenes (a 3-D bed's spheres fill their cells); remove it");
+    const std::string cb = r.string("coupling_at_bodies");
+    for (const auto& m : atbodies::models())
+      if (cb == m.name) g.coupling_at_bodies = m.model;
     gs.tolerance = r.number("tolerance");
     gs.max_iterations = static_cast<int>(r.integer("max_iterations"));
     gs.divergence_residual = r.number("divergence_residual");

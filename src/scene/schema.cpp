@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
+#include "ibdem/coupling/coupling_at_bodies.hpp"
 #include "ibdem/coupling/void_fraction_2d.hpp"
 #include "ibdem/dem/contact/contact_law.hpp"
 #include "ibdem/gas/boundary.hpp"
@@ -178,6 +179,7 @@ std::vector<TableSpec> build() {
       {"time_step", T::Number, "s", "1e-6", positive, {}, "gas time step, rounded to a whole number of DEM steps"},
       {"drag", T::String, "-", "\"di_felice\"", any, table_names(drag::drag_laws()), "drag law on the particles (Eq. 3's eps f_d)", "", {}, table_help(drag::drag_laws())},
       {"void_fraction_2d", T::String, "-", "\"slab\"", any, table_names(void2d::models()), "2-D only: how the particles' void fraction is taken (docs/gas.md)", "", {}, table_help(void2d::models())},
+      {"coupling_at_bodies", T::String, "-", "\"fluid\"", any, table_names(atbodies::models()), "with bodies and particles: where particle volume and drag go in cells a body shares, and the gas velocity the particles feel (docs/gas.md)", "", {}, table_help(atbodies::models())},
       {"tolerance", T::Number, "-", "1e-6", positive, {}, "continuity residual for the SIMPLE loop"},
       {"max_iterations", T::Integer, "-", "50", {1, 1.0e6}, {}, "SIMPLE iterations per gas step at most"},
       {"divergence_residual", T::Number, "-", "1e-3", positive, {}, "a gas step ending its SIMPLE loop above this continuity residual stops the run (diverging)"},

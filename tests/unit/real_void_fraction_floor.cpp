@@ -5,7 +5,9 @@
 // all of its volume (0.268 of the cell) into that cell: eps_e = 0.732 there.
 // One cell is 75 % body (eps_e - alpha < 0: held at the 0.05 floor and
 // counted), the other 50 % body (eps = 0.464: not floored); no cell's eps_e
-// is floored. Exact counts: nothing here is approximate.
+// is floored. Exact counts: nothing here is approximate. This is
+// coupling_at_bodies = "cell" (0.4's), where whole-cell weights allow it;
+// "fluid" keeps the volume out of solid (verification/coupling_at_bodies.cpp).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -36,7 +38,7 @@ TEST_CASE("cells where a body leaves no room for the particles' volume are count
   };
   alpha[cell_of(p.x[0])] = 0.75;
   alpha[cell_of(p.x[1])] = 0.5;
-  GasParticleCoupling<2> cpl(g, drag::DiFelice{});
+  GasParticleCoupling<2> cpl(g, drag::DiFelice{}, 0.05, void2d::Model::Slab, atbodies::Model::Cell);
   cpl.set_solid_fraction(&alpha);
   const auto& eps = cpl.void_fraction(p, p.size());
   const double eps_e = 1 - 4.0 / 3.0 * M_PI * std::pow(40e-6, 3) / g.cell_volume();

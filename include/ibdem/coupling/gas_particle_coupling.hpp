@@ -27,6 +27,7 @@
 #include <array>
 #include <vector>
 
+#include "ibdem/coupling/coupling_at_bodies.hpp"
 #include "ibdem/coupling/drag/drag_law.hpp"
 #include "ibdem/dem/particles.hpp"
 #include "ibdem/gas/gas_solver.hpp"
@@ -40,7 +41,8 @@ class GasParticleCoupling {
  public:
   static constexpr int kCorners = Stencil<D>::kCorners;
   GasParticleCoupling(const GasGrid<D>& grid, drag::DragModel drag, double eps_floor = 0.05,
-                      void2d::Model void_2d = void2d::Model::Slab);
+                      void2d::Model void_2d = void2d::Model::Slab,
+                      atbodies::Model at_bodies = atbodies::Model::Fluid);
 
   // Eq. 14: eps_e = 1 - V_p / V_cell per interior cell (storage index
   // space); in 2-D with void2d::Model::Hoomans, the discs' area fraction
@@ -67,9 +69,14 @@ class GasParticleCoupling {
   const std::vector<Vec<D>>& particle_drag() const { return drag_; }
   std::array<std::vector<double>, D> gas_drag_field(const GasSolver<D>& gas) const;
 
-  // The bodies' solid fraction per cell (storage index space) for the real
-  // void fraction of Eq. 20; null: no bodies.
-  void set_solid_fraction(const std::vector<double>* alpha_cells) { alpha_ = alpha_cells; }
+  // The bodies' solid fraction per cell and per face (storage index space)
+  // for the real void fraction of Eq. 20 and, with atbodies::Model::Fluid,
+  // the weights that keep particle volume and drag in the fluid part
+  // (coupling_at_bodies.hpp); null: no bodies.
+  void set_solid_fraction(const std::vector<double>* alpha_cells, const FaceFields<D>* alpha_faces = nullptr) {
+    alpha_ = alpha_cells;
+    alpha_faces_ = alpha_faces;
+  }
 
   // The ranks whose particles share this grid (MPI_COMM_NULL: one).
   void set_ranks(MPI_Comm comm) { comm_ = comm; }
@@ -94,6 +101,8 @@ class GasParticleCoupling {
   std::vector<std::size_t> cells_;  // interior cells
   std::vector<double> eps_, eps_real_;
   const std::vector<double>* alpha_ = nullptr;
+  const FaceFields<D>* alpha_faces_ = nullptr;
+  bool fluid_part_ = true;  // atbodies::Model::Fluid
   std::vector<Stencil<D>> cell_w_;
   std::vector<std::array<Stencil<D>, D>> face_w_;
   std::vector<double> beta_;

@@ -14,15 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "ibdem/util/model_table.hpp"
+
 namespace ibdem::void2d {
 
 enum class Model { Slab, Hoomans };
 
-struct Entry {
-  const char* name;
-  Model model;
-  const char* help;
-};
+using Entry = ChoiceRow<Model>;
 
 inline const std::vector<Entry>& models() {
   static const std::vector<Entry> t = {

@@ -57,6 +57,11 @@ struct GasSettings {
   int drive_axis = -1;
   double drive_velocity = 0;
   int threads = 1;
+  // [gas] coupling_at_bodies = "fluid" (issue 21): with bodies and particles,
+  // u_f is Eq. 16's interstitial velocity (eps_e u - alpha U) / (eps_e - alpha),
+  // eps_e - alpha floored at void_floor (1 - alpha); false: u_f = G* / (eps_e rho).
+  bool interstitial_at_bodies = false;
+  double void_floor = 0.05;  // the coupling's floor of the real void fraction (Eq. 20)
 };
 
 // The explicit viscous term's step limit (forward Euler, central
@@ -190,8 +195,16 @@ class GasSolver {
   double k_ = 0, rho0_ = 0;
 
   // The step's inputs (valid during step()); zero where an input is absent.
-  const std::vector<double>& B(int a) const { return in_.drag_coefficient ? (*in_.drag_coefficient)[a] : zero_; }
-  const std::vector<double>& S(int a) const { return in_.drag_source ? (*in_.drag_source)[a] : zero_; }
+  // With Eq. 16's interstitial u_f = c u* + e (interstitial_at_bodies) the
+  // drag on the gas B u_f - S is B c u* - (S - B e): B and S as the momentum
+  // rows take them (interstitial_drag()).
+  const std::vector<double>& B(int a) const {
+    return interstitial_ ? Bi_[a] : in_.drag_coefficient ? (*in_.drag_coefficient)[a] : zero_;
+  }
+  const std::vector<double>& S(int a) const {
+    return interstitial_ ? Si_[a] : in_.drag_source ? (*in_.drag_source)[a] : zero_;
+  }
+  void interstitial_drag();
   const std::vector<double>& alpha(int a) const { return (*in_.solid_fraction)[a]; }
   const std::vector<double>& uobj(int a) const { return (*in_.object_velocity)[a]; }
   // The alpha that blends the momentum with the body's (Eq. 21, the a'' of
@@ -212,6 +225,8 @@ class GasSolver {
   std::vector<double> dp_, dp0_;
   FaceFields<D> alpha_eff_;
   bool rescale_ = false;
+  bool interstitial_ = false;  // this step: u_f = ufc_ u* + ufo_ (Eq. 16)
+  FaceFields<D> ufc_, ufo_, Bi_, Si_;
   std::array<std::vector<double>, D> u_, G_, Gn_, H_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;

@@ -66,4 +66,17 @@ Stencil<D> grid_stencil(const GasGrid<D>& g, const Vec<D>& x, int face_axis = -1
   return st;
 }
 
+// The weights times the fluid part 1 - alpha of each point, renormalised
+// (issue 21: no particle volume or drag in solid). Continuous in the
+// position as the hat weights are; left as they are where every point is
+// solid (a particle inside a body), so nothing is lost.
+template <int D>
+void weight_by_fluid(Stencil<D>& st, const std::vector<double>& alpha) {
+  std::array<double, Stencil<D>::kCorners> w;
+  double sum = 0;
+  for (int c = 0; c < Stencil<D>::kCorners; ++c) sum += w[c] = st.w[c] * std::max(0.0, 1 - alpha[st.idx[c]]);
+  if (!(sum > 1e-9)) return;
+  for (int c = 0; c < Stencil<D>::kCorners; ++c) st.w[c] = w[c] / sum;
+}
+
 }  // namespace ibdem

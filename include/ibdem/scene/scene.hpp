@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ibdem/coupling/drag/drag_law.hpp"
+#include "ibdem/coupling/coupling_at_bodies.hpp"
 #include "ibdem/coupling/void_fraction_2d.hpp"
 #include "ibdem/dem/dem_settings.hpp"
 #include "ibdem/dem/material_table.hpp"
@@ -45,6 +46,7 @@ struct GasSpec {
   GasSettings solver;         // [gas] and [gas.drive] as the solver takes them (dt, gravity, threads: the run's)
   drag::DragModel drag;
   void2d::Model void_fraction_2d = void2d::Model::Slab;  // 2-D scenes only
+  atbodies::Model coupling_at_bodies = atbodies::Model::Fluid;  // scenes with bodies and particles
   std::array<GasBoundary, 6> boundaries{};  // x_lower, x_upper, y_lower, ...: walls where not given
   bool has_drive() const { return solver.drive_axis >= 0; }
 };

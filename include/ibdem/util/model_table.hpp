@@ -45,4 +45,13 @@ const char* model_name(const Variant& m) {
   return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::name; }, m);
 }
 
+// A choice that is a setting rather than a law (an enum, not a variant):
+// its rows name it for the scene and --help-scene the same way.
+template <typename Enum>
+struct ChoiceRow {
+  const char* name;
+  Enum model;
+  const char* help;
+};
+
 }  // namespace ibdem
