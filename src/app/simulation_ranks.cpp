@@ -62,7 +62,9 @@ void Simulation<D>::gather(bool checkpoint) {
   const int width = wf + wz + ww;
   std::vector<double> extra;
   extra.reserve(n * width);
-  if (width > 0) {
+  if (width > 0 && width == ww) {
+    dem.append_checkpoint_rows(extra);  // the rows are the whole of extra: no second copy
+  } else if (width > 0) {
     std::vector<Vec<D>> fc;
     std::vector<int> z;
     std::vector<double> walls;

@@ -258,37 +258,37 @@ void ParticleHalo<D>::update_ghosts(Particles<D>& p, std::size_t n_own) const {
 template <int D>
 void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, const std::vector<double>& extra,
                                      int width, Particles<D>& all, std::vector<double>& all_extra) const {
-  std::vector<std::uint32_t> rows(n_own);
-  for (std::uint32_t i = 0; i < n_own; ++i) rows[i] = i;
-  std::vector<char> mine;
-  pack_rows(p, rows, {}, split_.axis, 0.0, mine);
-  for (std::size_t k = 0; k < n_own * width; ++k) put(mine, extra[k]);
   std::size_t row = width * sizeof(double);
   Particles<D>::for_each_field(p, [&](const ParticleField&, const auto& f) { row += sizeof(f[0]); });
+  // In chunks of about 1 MB, so that no rank holds a packed copy of all its
+  // particles beside them (the 1e6-particle bed's memory, docs/parallel.md).
+  const std::size_t per = std::max<std::size_t>(1, (std::size_t{1} << 20) / row);
+  std::vector<char> chunk;
+  auto pack_chunk = [&](std::size_t from) {
+    const std::size_t to = std::min(n_own, from + per);
+    std::vector<std::uint32_t> rows(to - from);
+    for (std::size_t i = from; i < to; ++i) rows[i - from] = static_cast<std::uint32_t>(i);
+    chunk.clear();
+    pack_rows(p, rows, {}, split_.axis, 0.0, chunk);
+    for (std::size_t k = from * width; k < to * width; ++k) put(chunk, extra[k]);
+  };
   const std::uint64_t n_mine = n_own;
   std::uint64_t total = 0;
   MPI_Reduce(&n_mine, &total, 1, MPI_UINT64_T, MPI_SUM, 0, comm_);
-  if (rank_ != 0) {  // one message to rank 0, which takes them one rank at a time
-    MPI_Send(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, 0, 70, comm_);
+  if (rank_ != 0) {  // chunk by chunk to rank 0, an empty message last
+    for (std::size_t from = 0; from < n_own; from += per) {
+      pack_chunk(from);
+      MPI_Send(chunk.data(), static_cast<int>(chunk.size()), MPI_BYTE, 0, 70, comm_);
+    }
+    MPI_Send(nullptr, 0, MPI_BYTE, 0, 70, comm_);
     all = Particles<D>();
     all_extra.clear();
     return;
   }
   all.resize(total);
   all_extra.assign(total * width, 0.0);
-  // Each rank's rows straight to the place of their id (row k = id k):
-  // no second copy of the whole set.
-  std::vector<char> buf;
-  for (int r = 0; r < split_.ranks; ++r) {
-    if (r > 0) {
-      MPI_Status st;
-      MPI_Probe(r, 70, comm_, &st);
-      int size = 0;
-      MPI_Get_count(&st, MPI_BYTE, &size);
-      buf.resize(size);
-      MPI_Recv(buf.data(), size, MPI_BYTE, r, 70, comm_, MPI_STATUS_IGNORE);
-    }
-    const std::vector<char>& b = r == 0 ? mine : buf;
+  // Each chunk's rows straight to the place of their id (row k = id k).
+  auto place = [&](const std::vector<char>& b) {
     const std::size_t n = b.size() / row;
     // The fields are packed one after the other (pack_rows); ids come last.
     std::size_t id_at = 0, field_at = 0;
@@ -304,7 +304,22 @@ void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, c
     });
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < width; ++c) take(at, all_extra[ids[k] * width + c]);
+  };
+  for (std::size_t from = 0; from < n_own; from += per) {
+    pack_chunk(from);
+    place(chunk);
   }
+  for (int r = 1; r < split_.ranks; ++r)
+    for (;;) {
+      MPI_Status st;
+      MPI_Probe(r, 70, comm_, &st);
+      int size = 0;
+      MPI_Get_count(&st, MPI_BYTE, &size);
+      chunk.resize(size);
+      MPI_Recv(chunk.data(), size, MPI_BYTE, r, 70, comm_, MPI_STATUS_IGNORE);
+      if (size == 0) break;
+      place(chunk);
+    }
 }
 
 template <int D>
