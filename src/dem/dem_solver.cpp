@@ -6,6 +6,7 @@
 // contact is found and where the reaction goes.
 #include "ibdem/dem/dem_solver.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -168,6 +169,7 @@ void DemSolver<D>::take_slab(MPI_Comm comm, const SlabSplit& split) {
   n_total_ = p_.size();
   halo_ = std::make_unique<ParticleHalo<D>>(comm, split, 2 * rmax + run_.skin);
   p_.keep(halo_->owned_of(p_));  // the whole set's memory goes back
+  malloc_trim(0);                // to the system, too (glibc keeps freed heap otherwise)
   n_own_ = p_.size();
   nl_ = NeighborList<D>();
   nl_.configure(halo_->local_box(box_, run_.skin), rmax, run_.skin, 2 * n_own_);
