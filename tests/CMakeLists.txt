@@ -69,6 +69,7 @@ ibdem_test(verification_free_body_settling SOURCES verification/free_body_settli
 ibdem_test(unit_body_contact SOURCES unit/body_contact.cpp LIBS ibdem_geometry)
 ibdem_test(verification_rotating_couette SOURCES verification/rotating_couette.cpp LIBS ibdem_geometry TIMEOUT 900)
 ibdem_test(verification_ibm_pipe_flow SOURCES verification/ibm_pipe_flow.cpp LIBS ibdem_geometry TIMEOUT 900)
+ibdem_test(verification_ibm_pipe_inflow SOURCES verification/ibm_pipe_inflow.cpp LIBS ibdem_geometry TIMEOUT 900)
 ibdem_test(verification_ibm_closed_box SOURCES verification/ibm_closed_box.cpp LIBS ibdem_geometry TIMEOUT 900)
 ibdem_test(validation_cylinder_re40 SOURCES validation/cylinder_re40.cpp LIBS ibdem_geometry LABEL validation TIMEOUT 7200)
 ibdem_test(unit_body_probes SOURCES unit/body_probes.cpp LIBS ibdem_geometry)

@@ -135,7 +135,7 @@ GasGrid<D> gas_grid(const Scene& s, double mean_diameter) {
     n[a] = s.gas->cells[a];
     lo[a] = s.lower[a];
     hi[a] = s.upper[a];
-    per[a] = s.periodic[a];
+    per[a] = s.gas->periodic[a];  // the domain's, less an axis the gas enters and leaves by
   }
   return GasGrid<D>(n, lo, hi, per, s.depth.value_or(mean_diameter));
 }
@@ -165,7 +165,9 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
-    ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_);
+    std::array<bool, D> per{};  // the bodies repeat with the particles' domain
+    for (int a = 0; a < D; ++a) per[a] = s_.periodic[a];
+    ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_, &per);
     ibm_->update(bodies_);
     if (coupling_) coupling_->set_solid_fraction(&ibm_->cell_alpha(), &ibm_->face_alpha());
   }

@@ -306,7 +306,9 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
         switch (bc.type) {
           case GasFace::Wall:
           case GasFace::Slip: G[a][idx] = 0; break;
-          case GasFace::MassInflow: G[a][idx] = inward * rho0_ * bc.velocity * ramp; break;
+          case GasFace::MassInflow:  // through the gas's part of the face (Eq. 21 with a fixed body)
+            G[a][idx] = inward * rho0_ * bc.velocity * ramp * (in_.solid_fraction ? 1 - alpha(a)[idx] : 1.0);
+            break;
           case GasFace::Outflow: G[a][idx] = G[a][idx + (side == 0 ? sa : -sa)]; break;
           default: break;  // Pressure: solved
         }

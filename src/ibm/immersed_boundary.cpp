@@ -11,11 +11,12 @@
 namespace ibdem {
 
 template <int D>
-ImmersedBoundary<D>::ImmersedBoundary(const GasGrid<D>& grid, std::array<double, D> domain_upper, int threads)
+ImmersedBoundary<D>::ImmersedBoundary(const GasGrid<D>& grid, std::array<double, D> domain_upper, int threads,
+                                      const std::array<bool, D>* periodic)
     : g_(grid), threads_(threads) {
   double v = 1;
   for (int a = 0; a < D; ++a) {
-    frame_.periodic[a] = g_.periodic[a];
+    frame_.periodic[a] = periodic ? (*periodic)[a] : g_.periodic[a];
     frame_.lower[a] = g_.lower[a];
     frame_.length[a] = domain_upper[a] - g_.lower[a];
     v *= g_.h[a];
@@ -67,7 +68,7 @@ double ImmersedBoundary<D>::distance(const std::vector<RigidBody<D>>& bodies, co
     const Vec<D> y = c + r;
     if (near_box(y)) consider(y);
     for (int a = 0; a < D; ++a) {  // the image across the nearer periodic boundary
-      if (!g_.periodic[a]) continue;
+      if (!frame_.periodic[a]) continue;
       Vec<D> z = y;
       z[a] += r[a] > 0 ? -frame_.length[a] : frame_.length[a];
       if (near_box(z)) consider(z);

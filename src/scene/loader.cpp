@@ -378,6 +378,7 @@ class Loader {
     if (!root.contains("gas")) return;
     TableReader r(need_table(root, "gas"), schema::table("gas"), file_, "[gas]", out_table("gas"));
     GasSpec g;
+    g.periodic = s.periodic;
     auto cells = r.integers("cells");
     if (cells.size() != static_cast<std::size_t>(s.dimensions))
       r.fail("cells", "needs " + std::to_string(s.dimensions) + " cell counts, one per axis");
@@ -417,8 +418,9 @@ class Loader {
       toml::table ob;
       TableReader rb(*b, schema::table("gas.boundaries"), file_, "[gas.boundaries]", ob);
       for (int f = 0; f < 6; ++f) {
-        const toml::table* face = face_table(rb, f, s);
+        const toml::table* face = rb.table(kFaces[f]);
         if (!face) continue;
+        if (f / 2 >= s.dimensions) rb.fail(kFaces[f], "this face does not exist in a 2-D scene");
         std::string type = "wall";
         if (auto tn = face->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table of;
@@ -446,11 +448,25 @@ class Loader {
                                            "): one wall moves at one velocity; give it once, in [domain.walls." +
                                            kFaces[f] + "], and both the particles and the gas use it");
           }
+        if (s.periodic[f / 2]) {  // particles wrap here; the gas must pass the face too
+          if (bs.type == GasFace::Wall || bs.type == GasFace::Slip)
+            rf.fail("type", std::string("axis ") + kAxis[f / 2] +
+                                " is periodic for the particles, which pass this face: the gas must pass it too "
+                                "(mass_inflow, outflow or pressure), or leave the face out to keep the gas periodic");
+          const int other = f ^ 1;
+          if (!b->get(kFaces[other]))
+            rb.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic for the particles: give the gas both of its faces (" +
+                                   kFaces[f & ~1] + " and " + kFaces[f | 1] + "), or neither to keep the gas periodic");
+          g.periodic[f / 2] = false;
+        }
         g.boundaries[f] = bs;
         ob.insert_or_assign(kFaces[f], std::move(of));
       }
       gout.insert_or_assign("boundaries", std::move(ob));
     }
+    for (int a = 0; a < s.dimensions; ++a)
+      if (s.periodic[a] && !g.periodic[a] && g.cells[a] < 2)
+        r.fail("cells", std::string("axis ") + kAxis[a] + " has gas inflow and outflow faces: it needs at least 2 cells");
     // One velocity per wall, given in either place: the gas wall and the particle wall share it.
     for (int f = 0; f < 2 * s.dimensions; ++f) {
       if (s.periodic[f / 2] || g.boundaries[f].type != GasFace::Wall) continue;
@@ -463,6 +479,9 @@ class Loader {
       gs.drive_axis = axis_index(rd.string("axis"));
       if (gs.drive_axis >= s.dimensions || !s.periodic[gs.drive_axis])
         rd.fail("axis", "the drive axis must be a periodic axis of the domain");
+      if (!g.periodic[gs.drive_axis])
+        rd.fail("axis", std::string("the gas enters and leaves through [gas.boundaries] faces of axis ") +
+                            kAxis[gs.drive_axis] + ": the flow is given there; drive a periodic gas axis or remove [gas.drive]");
       gs.drive_velocity = rd.number("superficial_velocity");
       gout.insert_or_assign("drive", std::move(od));
     }

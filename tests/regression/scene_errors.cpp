@@ -169,6 +169,23 @@ TEST_CASE("gas input that cannot run is refused", "[unit][scene][gas]") {
   expect_error("gas_periodic_face", replace(gas, "wall_material", "periodic = [\"x\"]\nwall_material") +
                                         "[gas.boundaries]\nx_lower = { type = \"outflow\" }\n",
                {"x_lower", "periodic"});
+  // An axis periodic for the particles that the gas enters and leaves (issue 21): both faces, neither a wall.
+  const std::string through = replace(gas, "wall_material", "periodic = [\"x\"]\nwall_material");
+  expect_error("gas_periodic_wall", through + "[gas.boundaries]\nx_lower = { type = \"mass_inflow\", velocity = 0.1 }\n"
+                                              "x_upper = { type = \"wall\" }\n",
+               {"x_upper", "type", "periodic for the particles", "the gas must pass it too"});
+  expect_error("gas_periodic_drive", through + "[gas.boundaries]\nx_lower = { type = \"mass_inflow\", velocity = 0.1 }\n"
+                                               "x_upper = { type = \"outflow\" }\n[gas.drive]\naxis = \"x\"\n"
+                                               "superficial_velocity = 0.1\n",
+               {"[gas.drive]", "axis", "enters and leaves"});
+  {
+    const std::string path = write_scene("gas_periodic_through", through + "[gas.boundaries]\n"
+                                         "x_lower = { type = \"mass_inflow\", velocity = 0.1 }\n"
+                                         "x_upper = { type = \"pressure\", pressure = 101325.0 }\n");
+    const CommandResult r = run_ibdem("check " + path);
+    INFO(r.out);
+    CHECK(r.code == 0);
+  }
   expect_error("gas_inflow_key", gas + "[gas.boundaries]\ny_lower = { type = \"outflow\", velocity = 0.1 }\n",
                {"velocity"});
   expect_error("gas_probe_outside", gas + "[[probes]]\nname = \"p\"\ntype = \"gas_point\"\npoint = [0.5, 0.001]\n",

@@ -18,7 +18,11 @@ namespace ibdem {
 template <int D>
 class ImmersedBoundary {
  public:
-  ImmersedBoundary(const GasGrid<D>& grid, std::array<double, D> domain_upper, int threads);
+  // `periodic`: the domain's periodic axes, along which the bodies repeat
+  // (the particles' periodicity; an axis the gas crosses with an inflow and
+  // an outflow face stays periodic for the bodies); null: the grid's.
+  ImmersedBoundary(const GasGrid<D>& grid, std::array<double, D> domain_upper, int threads,
+                   const std::array<bool, D>* periodic = nullptr);
 
   // Eqs. 15, 17, 25-27 at the bodies' current poses: face_alpha() and
   // face_object_velocity(). Bodies that do not move are evaluated once.

@@ -48,6 +48,9 @@ struct GasSpec {
   void2d::Model void_fraction_2d = void2d::Model::Slab;  // 2-D scenes only
   atbodies::Model coupling_at_bodies = atbodies::Model::Fluid;  // scenes with bodies and particles
   std::array<GasBoundary, 6> boundaries{};  // x_lower, x_upper, y_lower, ...: walls where not given
+  // The gas's periodic axes: the domain's, less an axis whose two faces
+  // [gas.boundaries] names (particles wrap, the gas enters and leaves; issue 21).
+  std::array<bool, 3> periodic{};
   bool has_drive() const { return solver.drive_axis >= 0; }
 };
 
