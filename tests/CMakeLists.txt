@@ -55,6 +55,8 @@ ibdem_test(verification_gas_channel SOURCES verification/gas_channel_flows.cpp T
 ibdem_test(unit_gas_boundaries SOURCES unit/gas_boundaries.cpp)
 ibdem_test(verification_gas_particle_exchange SOURCES verification/gas_particle_exchange.cpp TIMEOUT 600)
 ibdem_test(verification_coupling_at_bodies SOURCES verification/coupling_at_bodies.cpp TIMEOUT 300)
+ibdem_test(verification_bed_on_plate SOURCES verification/bed_on_plate.cpp LIBS ibdem_io TIMEOUT 600)
+add_dependencies(verification_bed_on_plate ibdem)
 ibdem_test(verification_settling_sphere SOURCES verification/settling_sphere.cpp LIBS ibdem_app TIMEOUT 900)
 ibdem_test(verification_packed_bed SOURCES verification/packed_bed.cpp LIBS ibdem_app TIMEOUT 900)
 ibdem_test(validation_fluidization SOURCES validation/fluidization.cpp LABEL validation TIMEOUT 7200 LIBS ibdem_io)

@@ -189,10 +189,10 @@ std::vector<TableSpec> build() {
        "viscous diffusion: explicit (limited to h^2 / (2 nu D)), or implicit at a predicted velocity (no stability limit; above the explicit limit it leaves a steady error that grows with the step, docs/gas.md)"},
       {"linear_tolerance", T::Number, "-", "0.01", {0.0, 1.0, true, false}, {},
        "the pressure solve stops at a residual, in Pa per cell (rms), of linear_tolerance x tolerance x pressure"},
-      {"boundaries", T::Table, "-", "none", any, {}, "boundary condition of each non-periodic face", "gas.boundaries"},
+      {"boundaries", T::Table, "-", "none", any, {}, "boundary condition of each non-periodic face; both faces of an axis periodic for the particles: the gas enters and leaves there while particles and bodies wrap (docs/gas.md)", "gas.boundaries"},
       {"drive", T::Table, "-", "none", any, {}, "periodic flow held at a mass flow rate", "gas.drive"},
   }});
-  s.push_back({"gas.boundaries", "Each non-periodic face: x_lower ... z_upper; faces not given are walls.", {
+  s.push_back({"gas.boundaries", "Each non-periodic face: x_lower ... z_upper; faces not given are walls. On an axis periodic for the particles, both faces or neither (the gas then periodic there), and neither a wall.", {
       {"x_lower", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
       {"x_upper", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
       {"y_lower", T::Table, "-", "none", any, {}, "", "gas.boundaries.*"},
