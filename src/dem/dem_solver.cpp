@@ -71,11 +71,11 @@ void DemSolver<D>::rebuild() {
   }
   if (halo_) {  // ghosts after the owned particles; their contact rows unused
     halo_->build_ghosts(p_, n_own_);
-    if (ext_) f_ext_.resize(p_.size(), Vec<D>::zero());  // ghosts: their owner steps them
+    if (ext_) grow_to(f_ext_, p_.size(), Vec<D>::zero());  // ghosts: their owner steps them
     for (auto* stores : {&walls_c_, &bodies_c_})
       for (auto& w : *stores) {
-        w.hist.resize(p_.size(), {Vec<D>::zero(), 0.0});
-        if (rolling_) w.roll.resize(p_.size(), spin_zero<D>());
+        grow_to(w.hist, p_.size(), {Vec<D>::zero(), 0.0});
+        if (rolling_) grow_to(w.roll, p_.size(), spin_zero<D>());
       }
   }
   nl_.build(p_);

@@ -58,10 +58,10 @@ void unpack_rows(Particles<D>& p, std::size_t n, const std::vector<ContactStore<
     for (std::size_t k = 0; k < n; ++k) take(at, a[base + k]);
   });
   for (auto* s : stores) {
-    s->hist.resize(base + n);
+    grow_to(s->hist, base + n);
     for (std::size_t k = 0; k < n; ++k) take(at, s->hist[base + k]);
     if (!s->roll.empty()) {
-      s->roll.resize(base + n);
+      grow_to(s->roll, base + n);
       for (std::size_t k = 0; k < n; ++k) take(at, s->roll[base + k]);
     }
   }

@@ -19,6 +19,15 @@ struct ParticleField {
   const char* unit;
 };
 
+// Resizes a vector; when it must grow, to 5 % above the new size instead of
+// the library's doubling (the ghosts a rank appends at every rebuild would
+// otherwise double every particle field and contact row; issue 19).
+template <typename T>
+void grow_to(std::vector<T>& a, std::size_t n, const T& fill = T{}) {
+  if (n > a.capacity()) a.reserve(n + n / 20);
+  a.resize(n, fill);
+}
+
 template <int D>
 struct Particles {
   std::vector<Vec<D>> x, v, f;          // position, velocity, force
@@ -48,7 +57,7 @@ struct Particles {
   }
 
   void resize(std::size_t n) {
-    for_each_field(*this, [n](const ParticleField&, auto& a) { a.resize(n); });
+    for_each_field(*this, [n](const ParticleField&, auto& a) { grow_to(a, n); });
   }
 
   // Adds a solid sphere of the given density (I = 2/5 m R^2).
