@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ibdem/ibm/solid_fraction.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
 
@@ -49,35 +50,32 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   }
   if (comm_ != MPI_COMM_NULL) sum_everywhere(comm_, vp);  // the hat weights straddle rank borders
   const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
+  // With the fluid weights the particles fill the fluid part (1 - alpha)
+  // V_cell: Eq. 20's real void fraction directly, and eps_e = alpha + (1 -
+  // alpha) eps (Eq. 20 inverted); otherwise Eq. 14 over the whole cell.
   floored_ = 0;
   min_raw_ = 1;
   if (fluid) {
-    // The particles fill the fluid part (1 - alpha) V_cell: Eq. 20's real
-    // void fraction directly, and eps_e = alpha + (1 - alpha) eps (Eq. 20 inverted).
     eps_real_.assign(g_.total, 1.0);
     real_floored_ = 0;
-    for (std::size_t c : cells_) {
-      const double al = (*alpha_)[c];
-      const double solid = vp[c] / (vc * (1 - std::min(al, 0.95)));  // alpha capped as in the drag law
-      const double er = hoomans_ ? void2d::hoomans(1 - solid) : 1 - solid;  // Hoomans et al. 1996, or Eq. 20
-      const double e = al + (1 - al) * er;
-      min_raw_ = std::min(min_raw_, e);
-      if (e < eps_floor_) ++floored_;
-      if (er < eps_floor_) ++real_floored_;
-      eps_real_[c] = std::clamp(er, eps_floor_, 1.0);
-      eps_[c] = al + (1 - al) * eps_real_[c];
-    }
-    max_floored_ = std::max(max_floored_, floored_);
-    max_real_floored_ = std::max(max_real_floored_, real_floored_);
-    return eps_;
   }
   for (std::size_t c : cells_) {
-    const double e = hoomans_ ? void2d::hoomans(1 - vp[c] / vc) : 1 - vp[c] / vc;  // Hoomans et al. 1996, or Eq. 14
+    const double al = fluid ? (*alpha_)[c] : 0.0;
+    const double solid = vp[c] / (vc * (1 - std::min(al, kRealVoidAlphaCap)));
+    const double er = hoomans_ ? void2d::hoomans(1 - solid) : 1 - solid;  // Hoomans et al. 1996, or Eqs. 14/20
+    const double e = al + (1 - al) * er;
     min_raw_ = std::min(min_raw_, e);
     if (e < eps_floor_) ++floored_;
-    eps_[c] = std::max(e, eps_floor_);
+    if (!fluid) {
+      eps_[c] = std::max(e, eps_floor_);
+      continue;
+    }
+    if (er < eps_floor_) ++real_floored_;
+    eps_real_[c] = std::clamp(er, eps_floor_, 1.0);
+    eps_[c] = al + (1 - al) * eps_real_[c];
   }
   max_floored_ = std::max(max_floored_, floored_);
+  if (fluid) max_real_floored_ = std::max(max_real_floored_, real_floored_);
   return eps_;
 }
 
@@ -95,7 +93,7 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
   } else if (alpha_) {
     eps_real_.resize(g_.total);
     for (std::size_t c = 0; c < g_.total; ++c) {
-      const double al = std::min((*alpha_)[c], 0.95);
+      const double al = std::min((*alpha_)[c], kRealVoidAlphaCap);
       eps_real_[c] = (eps_[c] - al) / (1 - al);
     }
     real_floored_ = 0;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "gas_internal.hpp"
+#include "ibdem/ibm/solid_fraction.hpp"
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
@@ -215,7 +216,7 @@ void GasSolver<D>::interstitial_drag() {
     Si = S0;
     for (std::size_t f : solved_[a]) {
       const double ef = 0.5 * (eps_[f - sa] + eps_[f]);
-      const double ag = std::min(al[f], 0.95);  // the coupling's cap of alpha in Eq. 20
+      const double ag = std::min(al[f], kRealVoidAlphaCap);  // as the coupling's Eq. 20
       const double fluid = (1 - ag) * std::clamp((ef - ag) / (1 - ag), s_.void_floor, 1.0);  // eps_e - alpha, floored
       // Eq. 16 with u = G / (eps_e rho) = (1 - alpha) u* + alpha U (Eq. 21):
       // u_f = (eps_e u - alpha U) / (eps_e - alpha) = c u* + e.

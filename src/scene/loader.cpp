@@ -158,11 +158,14 @@ class Loader {
 
   // The sub-table of face f ([gas.boundaries] or [domain.walls]), or null;
   // refuses a face the domain does not have (2-D) or a periodic one.
-  const toml::table* face_table(TableReader& r, int f, const Scene& s) {
+  // `on_periodic`: the face may lie on a periodic axis (the gas's faces
+  // there, issue 21); the caller then says what it may be.
+  const toml::table* face_table(TableReader& r, int f, const Scene& s, bool on_periodic = false) {
     const toml::table* face = r.table(kFaces[f]);
     if (!face) return nullptr;
     if (f / 2 >= s.dimensions) r.fail(kFaces[f], "this face does not exist in a 2-D scene");
-    if (s.periodic[f / 2]) r.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no face here");
+    if (s.periodic[f / 2] && !on_periodic)
+      r.fail(kFaces[f], std::string("axis ") + kAxis[f / 2] + " is periodic; it has no face here");
     return face;
   }
 
@@ -396,14 +399,10 @@ class Loader {
     gs.bulk_viscosity = r.number("bulk_viscosity");
     g.time_step = r.number("time_step");
     g.drag = drag::find_drag_law(r.string("drag"))->model;  // the schema lists the table's names
-    const std::string v2 = r.string("void_fraction_2d");
-    for (const auto& m : void2d::models())
-      if (v2 == m.name) g.void_fraction_2d = m.model;
+    g.void_fraction_2d = choice_named(void2d::models(), r.string("void_fraction_2d"));  // the schema lists the names
     if (s.dimensions == 3 && g.void_fraction_2d != void2d::Model::Slab)
       r.fail("void_fraction_2d", "applies only to 2-D scenes (a 3-D bed's spheres fill their cells); remove it");
-    const std::string cb = r.string("coupling_at_bodies");
-    for (const auto& m : atbodies::models())
-      if (cb == m.name) g.coupling_at_bodies = m.model;
+    g.coupling_at_bodies = choice_named(atbodies::models(), r.string("coupling_at_bodies"));
     gs.tolerance = r.number("tolerance");
     gs.max_iterations = static_cast<int>(r.integer("max_iterations"));
     gs.divergence_residual = r.number("divergence_residual");
@@ -418,9 +417,8 @@ class Loader {
       toml::table ob;
       TableReader rb(*b, schema::table("gas.boundaries"), file_, "[gas.boundaries]", ob);
       for (int f = 0; f < 6; ++f) {
-        const toml::table* face = rb.table(kFaces[f]);
+        const toml::table* face = face_table(rb, f, s, true);
         if (!face) continue;
-        if (f / 2 >= s.dimensions) rb.fail(kFaces[f], "this face does not exist in a 2-D scene");
         std::string type = "wall";
         if (auto tn = face->get("type"); tn && tn->is_string()) type = tn->as_string()->get();
         toml::table of;

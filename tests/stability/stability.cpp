@@ -33,13 +33,7 @@ std::string dir_for(const std::string& name) {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A number of report.json ("key": value), the first occurrence.
-double report_number(const std::string& report, const std::string& key) {
-  std::smatch m;
-  const std::regex re("\"" + key + "\": ([-+0-9.eE]+|null|nan)");
-  REQUIRE(std::regex_search(report, m, re));
-  return std::strtod(m[1].str().c_str(), nullptr);
-}
+using ibdem::test::report_number;
 
 // Writes SCENE into its own folder and runs `ibdem <cmd>` on it.
 CommandResult run_scene_text(const std::string& name, const std::string& scene, const std::string& cmd = "run",

@@ -29,6 +29,7 @@
 #include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/util/vec.hpp"
 #include "ibdem_command.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,20 +49,6 @@ damping = 0.05
 time_step = "auto"
 rayleigh_fraction = 0.2
 )";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-double report_number(const fs::path& run, const std::string& key) {
-  const std::string r = slurp(run / "report.json");
-  const auto at = r.find("\"" + key + "\": ");
-  REQUIRE(at != std::string::npos);
-  return std::stod(r.substr(at + key.size() + 4));
-}
 
 struct Bed {
   std::vector<double> x, y, d;
@@ -87,8 +74,7 @@ Bed read_bed(const fs::path& checkpoint) {
 }  // namespace
 
 TEST_CASE("a packed bed on an immersed plate has the pressure gradient of the bed on a domain wall", "[gas][ibm][coupling]") {
-  const fs::path dir = fs::absolute("bed_on_plate");
-  fs::remove_all(dir);
+  const fs::path dir = ibdem::test::fresh_dir("bed_on_plate", "runs");
   fs::create_directories(dir);
   // 1. Settle 700 spheres in a tall box.
   std::ofstream(dir / "settle.toml") << R"([scene]
@@ -144,7 +130,7 @@ settle = true
     auto res = run_ibdem("run " + p.string() + " --out " + (dir / name).string() + " --quiet");
     INFO(res.out);
     REQUIRE(res.code == 0);
-    return report_number(dir / name, "drive_pressure_gradient");
+    return ibdem::test::report_number(ibdem::test::slurp(dir / name / "report.json"), "drive_pressure_gradient");
   };
   const double wall = scene("wall", false, "fluid");
   const double on_plate = scene("plate", true, "fluid");

@@ -22,4 +22,9 @@ inline double solid_fraction(double delta, const Vec<3>& n, double d_cell) {
 // at lambda = 1.53): 18.4 * 0.357 = 6.57.
 inline constexpr double kSolidFractionBand = 6.6;
 
+// Eq. 20's real void fraction (eps_e - alpha) / (1 - alpha) takes alpha at
+// most this, so that a cell a body all but fills does not divide by ~0
+// (the coupling's and the gas's Eq. 16 alike).
+inline constexpr double kRealVoidAlphaCap = 0.95;
+
 }  // namespace ibdem

@@ -5,9 +5,12 @@
 // is adding its struct there. Resolved once at set-up; dispatched with
 // std::visit outside the hot loops.
 #include <array>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <variant>
+#include <vector>
 
 namespace ibdem {
 
@@ -53,5 +56,13 @@ struct ChoiceRow {
   Enum model;
   const char* help;
 };
+
+// The choice of that name (the schema has already refused any other).
+template <typename Enum>
+Enum choice_named(const std::vector<ChoiceRow<Enum>>& rows, std::string_view name) {
+  for (const auto& r : rows)
+    if (name == r.name) return r.model;
+  throw std::logic_error("choice_named: \"" + std::string(name) + "\" is not in its table");
+}
 
 }  // namespace ibdem
