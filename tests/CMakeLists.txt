@@ -152,6 +152,8 @@ endfunction()
 ibdem_mpi_test(mpi_dem_decomposition mpi/dem_decomposition.cpp)
 # The gas-particle coupling with the particles divided, against one process.
 ibdem_mpi_test(mpi_coupling_ranks mpi/coupling_ranks.cpp)
+# The gas's multigrid solve shared out between ranks, against one process.
+ibdem_mpi_test(mpi_struct_system_ranks mpi/struct_system_ranks.cpp)
 # `mpirun -np 2 / 4 ibdem run` against one rank (it calls mpirun itself).
 ibdem_test(mpi_run_ranks SOURCES mpi/run_ranks.cpp TIMEOUT 900)
 set_tests_properties(mpi_run_ranks PROPERTIES LABELS "default;mpi")

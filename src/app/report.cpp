@@ -120,9 +120,9 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
       .integer("gas_steps", static_cast<std::int64_t>(gst.steps))
       .num("dem_time_step", dt);
   if (gas) r.num("gas_time_step", gas->dt()); else r.null("gas_time_step");
-  r.integer("particles", static_cast<std::int64_t>(sim.particles().size()))
+  r.integer("particles", static_cast<std::int64_t>(sim.particle_count()))
       .integer("cells", gas ? static_cast<std::int64_t>(gas->grid().cells) : 0)
-      .num("particle_steps_per_second", rec.loop_wall > 0 ? sim.particles().size() * steps_run / rec.loop_wall : 0);
+      .num("particle_steps_per_second", rec.loop_wall > 0 ? sim.particle_count() * steps_run / rec.loop_wall : 0);
   if (rec.resumed) r.num("resumed_from", static_cast<double>(rec.step0) * dt); else r.null("resumed_from");
   if (out.checkpoint_time() >= 0) r.num("checkpoint_time", out.checkpoint_time()); else r.null("checkpoint_time");
   // Relative change of the gas mass where no gas crosses the boundary.

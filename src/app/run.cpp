@@ -270,6 +270,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
     print_run_header(std::cout, s, res.out_dir, plan, rec.warnings);
     if (ranks > 1) std::cout << "  " << sim.decomposition() << "\n" << std::flush;
   }
+  if (ranks > 1) sim.release_gathered();  // the outputs at the start have read it
   const auto loop0 = Clock::now();
   Progress progress(end_time, o.quiet);
   progress.start_at(static_cast<double>(rec.step0) * dt, rec.step0);
@@ -326,7 +327,8 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
         else if (next == kRanksHealth) sim.gather_health();
       }
       out.after_step(t, rec.step < n_steps);
-      progress.update(t, rec.step, sim.particles().size());
+      if (ranks > 1) sim.release_gathered();
+      progress.update(t, rec.step, sim.particle_count());
       if (!estimated && rec.step - looked >= 256) {
         looked = rec.step;
         const double w = std::chrono::duration<double>(Clock::now() - loop0).count();
@@ -344,7 +346,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
   if (ranks > 1) sim.gather(true);  // the state at the stop, for its checkpoint, finish() and the report
   const double sim_time = static_cast<double>(rec.step) * dt;
   rec.loop_wall = std::chrono::duration<double>(Clock::now() - loop0).count();
-  progress.done(sim_time, rec.step, sim.particles().size());
+  progress.done(sim_time, rec.step, sim.particle_count());
   // The state at the stop, before finish() (a histogram's file is written
   // from its sums and stays continuable); a failed run keeps its last good one.
   if (rec.status != "failed") {

@@ -33,6 +33,7 @@ int worker_dim(const Scene& s, const RunOptions& o) {
   Simulation<D> sim(s, threads, resume.get(), {}, &g_interrupted);
   resume.reset();
   sim.gather(true);  // frame 0, the samples at t = 0, a checkpoint of the settled bed
+  sim.release_gathered();
   for (;;) {
     if (broadcast(0) == kRanksStop) break;
     try {
@@ -42,8 +43,12 @@ int worker_dim(const Scene& s, const RunOptions& o) {
       break;
     }
     const int next = broadcast(0);
-    if (next == kRanksGather || next == kRanksCheckpoint) sim.gather(next == kRanksCheckpoint);
-    else if (next == kRanksHealth) sim.gather_health();
+    if (next == kRanksGather || next == kRanksCheckpoint) {
+      sim.gather(next == kRanksCheckpoint);
+      sim.release_gathered();
+    } else if (next == kRanksHealth) {
+      sim.gather_health();
+    }
   }
   sim.gather(true);  // rank 0's last samples, checkpoint and report
   return broadcast(0);

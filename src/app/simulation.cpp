@@ -9,6 +9,7 @@
 #include "ibdem/app/body_shape.hpp"
 #include "ibdem/app/static_checks.hpp"
 #include "ibdem/util/error.hpp"
+#include "ibdem/util/mpi_env.hpp"
 
 namespace ibdem {
 
@@ -153,6 +154,11 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   const double floor = 0.05;  // the real void fraction's floor (Eq. 20), coupling and gas alike
   gset.void_floor = floor;
   gset.interstitial_at_bodies = dem_ && !bodies_.empty() && gs.coupling_at_bodies == atbodies::Model::Fluid;
+  if (ranks_ > 1) {  // the linear systems shared out along the particles' slabs (the grid stays whole)
+    const SlabSplit& split = dem_->halo()->split();
+    const int a = split.axis;
+    gset.linear_ranks = {solver_comm(), a, cells_of_slabs(split, grid.lower[a], grid.h[a], grid.n[a])};
+  }
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
   gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());

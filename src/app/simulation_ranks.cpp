@@ -1,6 +1,8 @@
 // A simulation on several MPI ranks (issue 19, simulation.hpp distribute /
 // gather): the DEM divided into slabs; the outputs read a gathered view on
 // rank 0.
+#include <malloc.h>
+
 #include <algorithm>
 #include <sstream>
 
@@ -80,6 +82,8 @@ void Simulation<D>::gather(bool checkpoint) {
   }
   const ParticleHalo<D>& halo = *dem.halo();
   halo.gather_to_root(dem.particles(), n, extra, width, gathered_, gathered_extra_);
+  gathered_count_ = gathered_.size();
+  gathered_any_ = true;
   gathered_width_ = width;
   gathered_walls_at_ = wf + wz;
   gathered_walls_width_ = ww;
@@ -97,6 +101,17 @@ void Simulation<D>::gather(bool checkpoint) {
   }
   gathered_loads_ = dem.total_wall_loads();
   gather_health();
+}
+
+template <int D>
+void Simulation<D>::release_gathered() {
+  if (ranks_ == 1 || !gathered_any_) return;
+  gathered_any_ = false;
+  gathered_ = Particles<D>();
+  std::vector<double>().swap(gathered_extra_);
+  std::vector<PairRecord<D>>().swap(gathered_records_);
+  gathered_springs_ = false;
+  malloc_trim(0);  // glibc keeps freed heap otherwise
 }
 
 template <int D>
@@ -174,6 +189,7 @@ template double Simulation<2>::all_max(double) const;
 template double Simulation<2>::all_sum(double) const;
 template void Simulation<2>::gather(bool);
 template void Simulation<2>::gather_health();
+template void Simulation<2>::release_gathered();
 template void Simulation<2>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<2>>>& Simulation<2>::wall_loads() const;
 template double Simulation<2>::kinetic_energy() const;
@@ -187,6 +203,7 @@ template double Simulation<3>::all_max(double) const;
 template double Simulation<3>::all_sum(double) const;
 template void Simulation<3>::gather(bool);
 template void Simulation<3>::gather_health();
+template void Simulation<3>::release_gathered();
 template void Simulation<3>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<3>>>& Simulation<3>::wall_loads() const;
 template double Simulation<3>::kinetic_energy() const;

@@ -120,18 +120,24 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
       all, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));
   w.integer("dem/neighbor/builds", nl_.builds());
-  std::vector<std::int64_t> ids;
-  std::vector<contact::TangentialHistory<D>> hist;
-  std::vector<Spin<D>> roll;
-  for (const auto& rec : records) {
-    ids.push_back(rec.a);
-    ids.push_back(rec.b);
-    hist.push_back(rec.h);
-    if (rolling_) roll.push_back(rec.roll);
+  {  // one column of the records at a time (each as large as the records; 1e6 particles: ~3e6 records)
+    std::vector<std::int64_t> ids;
+    ids.reserve(2 * records.size());
+    for (const auto& rec : records) ids.insert(ids.end(), {rec.a, rec.b});
+    w.write("dem/contacts/records/ids", ids, 2);
   }
-  w.write("dem/contacts/records/ids", ids, 2);
-  w.array("dem/contacts/records/history", hist);
-  if (rolling_) w.array("dem/contacts/records/rolling", roll);
+  {
+    std::vector<contact::TangentialHistory<D>> hist;
+    hist.reserve(records.size());
+    for (const auto& rec : records) hist.push_back(rec.h);
+    w.array("dem/contacts/records/history", hist);
+  }
+  if (rolling_) {
+    std::vector<Spin<D>> roll;
+    roll.reserve(records.size());
+    for (const auto& rec : records) roll.push_back(rec.roll);
+    w.array("dem/contacts/records/rolling", roll);
+  }
   // Rows of checkpoint_row_width() doubles per particle, by id: the wall
   // springs, the body springs, the held drag (with gas), then the position
   // at the last neighbor-list build.

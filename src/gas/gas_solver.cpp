@@ -67,7 +67,7 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
   prhs_.assign(N, 0.0);
   psol_.assign(N, 0.0);
   pwarm_.assign(N, 0.0);
-  psys_ = make_struct_system<D>(s_.linear_solver, box, s_.threads);
+  psys_ = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::General, s_.linear_ranks);
   if (s_.implicit_viscous) make_viscous_systems();
 }
 
@@ -100,7 +100,7 @@ void GasSolver<D>::make_viscous_systems() {
     }
     for (auto* v : {&vs.rhs, &vs.u, &vs.diag_v, &vs.rhs_bc}) v->assign(n, 0.0);
     vs.coef.assign(n * StructSystem<D>::kSlots, 0.0);
-    vs.sys = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::DiagonallyDominant);
+    vs.sys = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::DiagonallyDominant, s_.linear_ranks);
   }
 }
 

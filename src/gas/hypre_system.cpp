@@ -1,5 +1,6 @@
 // The "multigrid" linear solver (struct_system.hpp): hypre's Struct
-// interface (the grid as boxes, one per rank: here the whole grid), PFMG
+// interface (the grid as boxes, one per rank: the ranks' shares of the
+// box, SystemRanks, or the whole box on one process), PFMG
 // (semicoarsening multigrid, V-cycles with two red-black Gauss-Seidel or
 // weighted Jacobi sweeps before and after): one cycle as the preconditioner of BiCGSTAB, or
 // cycles alone for a diagonally dominant system.
@@ -35,21 +36,20 @@ class HypreSystem final : public StructSystem<D> {
   static constexpr int kSlots = StructSystem<D>::kSlots;
   static constexpr double kFloor = 1e-10;
 
-  HypreSystem(const StructBox<D>& box, int threads, SystemKind kind)
+  HypreSystem(const StructBox<D>& box, int threads, SystemKind kind, const SystemRanks& ranks)
       : box_(box), threads_(threads), alone_(kind == SystemKind::DiagonallyDominant) {
     ensure_mpi();
-    // Every rank solves the whole gas grid (replicated until the gas is
-    // divided, issue 19): one rank's communicator.
-    const MPI_Comm comm = MPI_COMM_SELF;
     for (int a = 0; a < D; ++a) {
       lo_[a] = box.lo[a];
       hi_[a] = box.hi[a];
     }
+    if (ranks.divided()) share(ranks);
+    const MPI_Comm comm = comm_;
     HYPRE_StructGridCreate(comm, D, &grid_);
-    HYPRE_StructGridSetExtents(grid_, lo_, hi_);
+    if (!empty_) HYPRE_StructGridSetExtents(grid_, lo_, hi_);
     HYPRE_Int period[3] = {0, 0, 0};
     for (int a = 0; a < D; ++a)
-      if (box.periodic[a]) period[a] = hi_[a] - lo_[a] + 1;
+      if (box.periodic[a]) period[a] = box.hi[a] - box.lo[a] + 1;
     HYPRE_StructGridSetPeriodic(grid_, period);
     for (int a = 0; a < D; ++a) periodic_[a] = box.periodic[a];
     check(HYPRE_StructGridAssemble(grid_), "grid assembly");
@@ -83,10 +83,12 @@ class HypreSystem final : public StructSystem<D> {
              double abs_tol, bool new_matrix) override {
     // The values hypre wants: every slot of every point, 0 where the
     // neighbour is outside a non-periodic edge (the caller's rows hold 0 there).
-    check(HYPRE_StructMatrixSetBoxValues(A_, lo_, hi_, kSlots, entries_, const_cast<double*>(a.data())), "matrix values");
+    if (!empty_) {
+      check(HYPRE_StructMatrixSetBoxValues(A_, lo_, hi_, kSlots, entries_, mine(a, kSlots, a_mine_)), "matrix values");
+      check(HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, mine(b, 1, b_mine_)), "right-hand side");
+      check(HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, mine(x, 1, x_mine_)), "first guess");
+    }
     check(HYPRE_StructMatrixAssemble(A_), "matrix assembly");
-    check(HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, const_cast<double*>(b.data())), "right-hand side");
-    check(HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, x.data()), "first guess");
     HYPRE_StructVectorAssemble(b_);
     HYPRE_StructVectorAssemble(x_);
     HYPRE_Int its = 0;
@@ -114,8 +116,8 @@ class HypreSystem final : public StructSystem<D> {
     // done again by the diagonally preconditioned BiCGSTAB, and counted.
     const double r0 = residual_norm(a, b, x);
     std::vector<double> guess = x;
-    check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data()), "solution");
-    const double r1 = residual_norm(a, b, x);
+    solution(x);
+    const double r1 = residual_norm(a, b, x);  // every rank alike: the whole box's rows and solution
     if (!(r1 <= std::max(r0, abs_tol))) {
       if (!fallback_) fallback_ = make_eigen_system<D>(box_, threads_);
       ++fallbacks_;
@@ -126,6 +128,85 @@ class HypreSystem final : public StructSystem<D> {
   }
 
  private:
+  // This rank's share of the box: the points of grid index first[r] ..
+  // first[r + 1] - 1 along the ranks' axis, within the box.
+  void share(const SystemRanks& ranks) {
+    comm_ = ranks.comm;
+    axis_ = ranks.axis;
+    int rank = 0, n = 1;
+    MPI_Comm_rank(comm_, &rank);
+    MPI_Comm_size(comm_, &n);
+    if (static_cast<int>(ranks.first.size()) != n + 1)
+      throw std::logic_error("SystemRanks: first holds " + std::to_string(ranks.first.size()) + " indices for " +
+                             std::to_string(n) + " ranks");
+    for (int r = 0; r < n; ++r) {
+      const int lo = std::max(box_.lo[axis_], ranks.first[r]), hi = std::min(box_.hi[axis_], ranks.first[r + 1] - 1);
+      shares_.push_back({lo, hi});
+    }
+    const auto [lo, hi] = shares_[rank];
+    empty_ = hi < lo;
+    lo_[axis_] = lo;
+    hi_[axis_] = hi;
+    counts_.resize(n);
+    starts_.assign(n + 1, 0);
+    for (int r = 0; r < n; ++r) {
+      counts_[r] = static_cast<int>(share_size(r));
+      starts_[r + 1] = starts_[r] + counts_[r];
+    }
+  }
+  std::size_t share_size(int r) const {
+    const auto [lo, hi] = shares_[r];
+    if (hi < lo) return 0;
+    std::size_t n = 1;
+    for (int a = 0; a < D; ++a) n *= static_cast<std::size_t>(a == axis_ ? hi - lo + 1 : box_.hi[a] - box_.lo[a] + 1);
+    return n;
+  }
+  // Calls f(k, q) for the k-th point of rank r's share (its box order) and
+  // its index q in the whole box.
+  template <class F>
+  void for_share(int r, F&& f) const {
+    const auto [lo, hi] = shares_[r];
+    if (hi < lo) return;
+    std::size_t ext[3] = {1, 1, 1}, sub[3] = {1, 1, 1}, off[3] = {0, 0, 0};
+    for (int a = 0; a < D; ++a) {
+      ext[a] = static_cast<std::size_t>(box_.hi[a] - box_.lo[a] + 1);
+      sub[a] = a == axis_ ? static_cast<std::size_t>(hi - lo + 1) : ext[a];
+      off[a] = a == axis_ ? static_cast<std::size_t>(lo - box_.lo[a]) : 0;
+    }
+    std::size_t k = 0;
+    for (std::size_t i2 = 0; i2 < sub[2]; ++i2)
+      for (std::size_t i1 = 0; i1 < sub[1]; ++i1) {
+        const std::size_t row = ((i2 + off[2]) * ext[1] + i1 + off[1]) * ext[0] + off[0];
+        for (std::size_t i0 = 0; i0 < sub[0]; ++i0) f(k++, row + i0);
+      }
+  }
+  // This rank's values of a whole-box array (`width` per point), for hypre.
+  double* mine(const std::vector<double>& all, int width, std::vector<double>& buf) const {
+    if (shares_.empty()) return const_cast<double*>(all.data());
+    int rank = 0;
+    MPI_Comm_rank(comm_, &rank);
+    buf.resize(share_size(rank) * width);
+    for_share(rank, [&](std::size_t k, std::size_t q) { std::copy_n(&all[q * width], width, &buf[k * width]); });
+    return buf.data();
+  }
+  // hypre's solution onto the whole box, on every rank (each rank's share
+  // sent to all: every rank ends with the same bits).
+  void solution(std::vector<double>& x) {
+    if (shares_.empty()) {
+      check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data()), "solution");
+      return;
+    }
+    int rank = 0;
+    MPI_Comm_rank(comm_, &rank);
+    x_mine_.resize(share_size(rank));
+    if (!empty_) check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x_mine_.data()), "solution");
+    gathered_.resize(starts_.back());
+    MPI_Allgatherv(x_mine_.data(), counts_[rank], MPI_DOUBLE, gathered_.data(), counts_.data(), starts_.data(),
+                   MPI_DOUBLE, comm_);
+    for (int r = 0; r < static_cast<int>(shares_.size()); ++r)
+      for_share(r, [&](std::size_t k, std::size_t q) { x[q] = gathered_[starts_[r] + k]; });
+  }
+
   // hypre's set-up of a solver allocates anew without freeing what the last
   // one built: a new hierarchy is a new solver.
   void destroy_solvers() {
@@ -146,7 +227,7 @@ class HypreSystem final : public StructSystem<D> {
   // viscous systems (diagonal mf/dt) converge with red-black everywhere.
   void set_up() {
     destroy_solvers();
-    const MPI_Comm comm = MPI_COMM_SELF;  // the grid's (above)
+    const MPI_Comm comm = comm_;  // the grid's (above)
     HYPRE_StructPFMGCreate(comm, &pfmg_);
     const bool jacobi = !alone_ && (periodic_[0] || periodic_[1] || periodic_[2]);
     HYPRE_StructPFMGSetRelaxType(pfmg_, jacobi ? 1 : 2);  // weighted Jacobi, red-black Gauss-Seidel
@@ -171,7 +252,7 @@ class HypreSystem final : public StructSystem<D> {
   // ||b - A x|| with the rows as given (periodic wrap, nothing beyond an edge).
   double residual_norm(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& x) const {
     long ext[3] = {1, 1, 1}, stride[3] = {1, 1, 1};
-    for (int d = 0; d < D; ++d) ext[d] = hi_[d] - lo_[d] + 1;
+    for (int d = 0; d < D; ++d) ext[d] = box_.hi[d] - box_.lo[d] + 1;  // the whole box, not this rank's share
     for (int d = 1; d < 3; ++d) stride[d] = stride[d - 1] * ext[d - 1];
     const long rows = ext[1] * ext[2];  // lines along the first axis
     double sum = 0;
@@ -215,9 +296,15 @@ class HypreSystem final : public StructSystem<D> {
 
   StructBox<D> box_;
   int threads_;
+  MPI_Comm comm_ = MPI_COMM_SELF;  // one process: the whole box; else the ranks' (SystemRanks)
+  int axis_ = 0;
+  std::vector<std::pair<int, int>> shares_;  // per rank: its grid indices along axis_ (empty: one process)
+  std::vector<int> counts_, starts_;         // points per rank's share, and their offsets
+  bool empty_ = false;                       // this rank's share misses the box
+  std::vector<double> a_mine_, b_mine_, x_mine_, gathered_;
   bool alone_;  // PFMG as the solver, not as BiCGSTAB's preconditioner
   std::unique_ptr<StructSystem<D>> fallback_;
-  HYPRE_Int lo_[3] = {0, 0, 0}, hi_[3] = {0, 0, 0};
+  HYPRE_Int lo_[3] = {0, 0, 0}, hi_[3] = {0, 0, 0};  // this rank's share of the box (all of it on one process)
   HYPRE_Int entries_[kSlots];
   HYPRE_StructGrid grid_ = nullptr;
   HYPRE_StructStencil stencil_ = nullptr;
@@ -233,12 +320,14 @@ class HypreSystem final : public StructSystem<D> {
 
 template <int D>
 std::unique_ptr<StructSystem<D>> make_struct_system(LinearSolverKind kind, const StructBox<D>& box, int threads,
-                                                    SystemKind system) {
+                                                    SystemKind system, const SystemRanks& ranks) {
   if (kind == LinearSolverKind::Bicgstab) return make_eigen_system<D>(box, threads);
-  return std::make_unique<HypreSystem<D>>(box, threads, system);
+  return std::make_unique<HypreSystem<D>>(box, threads, system, ranks);
 }
 
-template std::unique_ptr<StructSystem<2>> make_struct_system<2>(LinearSolverKind, const StructBox<2>&, int, SystemKind);
-template std::unique_ptr<StructSystem<3>> make_struct_system<3>(LinearSolverKind, const StructBox<3>&, int, SystemKind);
+template std::unique_ptr<StructSystem<2>> make_struct_system<2>(LinearSolverKind, const StructBox<2>&, int, SystemKind,
+                                                                const SystemRanks&);
+template std::unique_ptr<StructSystem<3>> make_struct_system<3>(LinearSolverKind, const StructBox<3>&, int, SystemKind,
+                                                                const SystemRanks&);
 
 }  // namespace ibdem

@@ -60,4 +60,14 @@ void sum_everywhere(MPI_Comm comm, std::vector<double>& values) {
   MPI_Bcast(values.data(), n, MPI_DOUBLE, 0, comm);
 }
 
+MPI_Comm solver_comm() {
+  ensure_mpi();
+  static const MPI_Comm comm = [] {
+    MPI_Comm c = MPI_COMM_NULL;
+    MPI_Comm_dup(MPI_COMM_WORLD, &c);
+    return c;
+  }();
+  return comm;
+}
+
 }  // namespace ibdem

@@ -66,4 +66,14 @@ template int slab_axis<3>(const Box&, const Vec<3>&);
 template SlabSplit balanced_slabs<2>(const Box&, int, const std::vector<Vec<2>>&, int, double);
 template SlabSplit balanced_slabs<3>(const Box&, int, const std::vector<Vec<3>>&, int, double);
 
+std::vector<int> cells_of_slabs(const SlabSplit& split, double lower, double h, int n) {
+  std::vector<int> first(split.ranks + 1, 0);
+  first[split.ranks] = n;
+  for (int r = 1; r < split.ranks; ++r) {  // cell i's centre lower + (i + 1/2) h >= cut[r]
+    const double i = std::ceil((split.cut[r] - lower) / h - 0.5);
+    first[r] = static_cast<int>(std::clamp(i, static_cast<double>(first[r - 1]), static_cast<double>(n)));
+  }
+  return first;
+}
+
 }  // namespace ibdem

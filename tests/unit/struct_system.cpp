@@ -4,13 +4,9 @@
 // given, on boxes that start away from 0, with periodic and walled axes,
 // a random diagonally dominant non-symmetric stencil; tolerance 1e-9
 // relative, both asked for 1e-11.
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <catch2/catch.hpp>
-#include <cmath>
-#include <random>
 
-#include "ibdem/gas/struct_system.hpp"
+#include "stencil_system.hpp"
 
 using namespace ibdem;
 
@@ -19,57 +15,15 @@ namespace {
 template <int D>
 void check_box(const StructBox<D>& box, double coupling, double base = 1.0, double err_tol = 1e-9,
                long max_multigrid_its = 100) {
-  constexpr int S = StructSystem<D>::kSlots;
   const std::size_t n = box.size();
-  std::array<int, D> ext{};
-  for (int a = 0; a < D; ++a) ext[a] = box.hi[a] - box.lo[a] + 1;
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(0.5, 1.5);
-  std::vector<double> coef(n * S, 0.0), b(n);
-  std::vector<Eigen::Triplet<double>> t;
-  for (std::size_t q = 0; q < n; ++q) {
-    std::array<int, D> c{};
-    std::size_t r = q;
-    for (int a = 0; a < D; ++a) {
-      c[a] = static_cast<int>(r % static_cast<std::size_t>(ext[a]));
-      r /= static_cast<std::size_t>(ext[a]);
-    }
-    double diag = base;
-    for (int a = 0; a < D; ++a)
-      for (int side = 0; side < 2; ++side) {
-        std::array<int, D> o = c;
-        o[a] += side ? 1 : -1;
-        if (o[a] < 0 || o[a] >= ext[a]) {
-          if (!box.periodic[a]) continue;  // nothing beyond a wall: the slot stays 0
-          o[a] = (o[a] + ext[a]) % ext[a];
-        }
-        long idx = 0;
-        for (int e = D - 1; e >= 0; --e) idx = idx * ext[e] + o[e];
-        const double w = -coupling * u(rng);
-        coef[q * S + 1 + 2 * a + side] = w;
-        diag -= w;
-        t.emplace_back(static_cast<int>(q), static_cast<int>(idx), w);
-      }
-    coef[q * S] = diag;
-    t.emplace_back(static_cast<int>(q), static_cast<int>(q), diag);
-    b[q] = std::sin(0.37 * q) + 0.1 * u(rng);
-  }
-  Eigen::SparseMatrix<double> A(static_cast<int>(n), static_cast<int>(n));
-  A.setFromTriplets(t.begin(), t.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(A);
-  const Eigen::VectorXd exact = lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(n)));
+  const test::StencilSystem<D> s = test::stencil_system<D>(box, coupling, base);
   for (auto kind : {LinearSolverKind::Multigrid, LinearSolverKind::Bicgstab}) {
     auto sys = make_struct_system<D>(kind, box, 1);
     std::vector<double> x(n, 0.0);
-    const long its = sys->solve(coef, b, x, 1e-11, 0.0, true);
-    double err = 0, ref = 0;
-    for (std::size_t q = 0; q < n; ++q) {
-      err = std::max(err, std::abs(x[q] - exact[static_cast<Eigen::Index>(q)]));
-      ref = std::max(ref, std::abs(exact[static_cast<Eigen::Index>(q)]));
-    }
+    const long its = sys->solve(s.coef, s.b, x, 1e-11, 0.0, true);
     INFO((kind == LinearSolverKind::Multigrid ? "multigrid" : "bicgstab") << ", " << its << " iterations, coupling "
                                                                             << coupling);
-    CHECK(err <= err_tol * ref);
+    CHECK(test::max_relative_difference(x, s.exact) <= err_tol);
     CHECK(sys->fallbacks() == 0);
     if (kind == LinearSolverKind::Multigrid) CHECK(its <= max_multigrid_its);
   }

@@ -83,14 +83,22 @@ class Simulation {
   const Particles<D>& particles() const {
     return ranks_ > 1 ? gathered_ : dem_ ? dem_->particles() : no_particles_;
   }
+  // How many particles the run has (on more than one rank: as of the last
+  // gather, on rank 0; it stays after release_gathered()).
+  std::size_t particle_count() const { return ranks_ > 1 ? gathered_count_ : particles().size(); }
+  // On more than one rank, once the outputs have read them: the gathered
+  // particles, their rows and the pair springs handed back to the system
+  // (rank 0 held all particles between outputs; the next gather brings
+  // them), and on every rank the buffers the gather packed.
+  void release_gathered();
 
   // MPI ranks (issue 19; simulation_ranks.cpp). Under mpirun every rank
   // makes (or reads from the checkpoint) the same particles and keeps those
   // of its slab of the domain before the DEM is built; relaxing overlaps,
   // settling and the steps then run divided; rank 0 writes checkpoints from
-  // a gathered state, which any rank count resumes. A scene with gas or
-  // bodies, or without particles, is refused (InputError) on more than one
-  // rank: not divided yet.
+  // a gathered state, which any rank count resumes. The gas grid is whole on
+  // every rank, its linear systems shared out along the same slabs; a scene
+  // without particles is refused (InputError) on more than one rank.
   int ranks() const { return ranks_; }
   // Collective: the particles, the walls' loads and the DEM's health from
   // every rank onto rank 0, for the outputs (probes, frames, report); with
@@ -168,10 +176,11 @@ class Simulation {
   std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), wall springs
   int gathered_width_ = 0, gathered_walls_at_ = 0, gathered_walls_width_ = 0;  // columns of gathered_extra_
   bool gathered_springs_ = false;  // the last gather was one for a checkpoint
+  bool gathered_any_ = false;      // a gather since the last release_gathered()
   std::vector<PairRecord<D>> gathered_records_;
   std::vector<WallLoad<Vec<D>>> gathered_loads_;
   double gathered_ke_ = 0, gathered_overlap_ = 0;
-  std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0;
+  std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0, gathered_count_ = 0;
   std::string decomposition_;
   // The slabs of this run's ranks (none on one rank); refuses what is not divided yet.
   std::optional<SlabSplit> plan_ranks(const Particles<D>& p, const StateReader* resume);

@@ -62,6 +62,9 @@ struct GasSettings {
   // eps_e - alpha floored at void_floor (1 - alpha); false: u_f = G* / (eps_e rho).
   bool interstitial_at_bodies = false;
   double void_floor = 0.05;  // the coupling's floor of the real void fraction (Eq. 20)
+  // Under mpirun: the ranks' shares of the pressure correction and the
+  // viscous predictor (the grid itself is whole on every rank, issue 19).
+  SystemRanks linear_ranks;
 };
 
 // The explicit viscous term's step limit (forward Euler, central

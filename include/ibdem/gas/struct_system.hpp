@@ -15,6 +15,8 @@
 // residual would stall at ~1e-10 and leave noise in a flow that should be
 // exact); "bicgstab", Eigen's BiCGSTAB with a diagonal preconditioner (the
 // solver of ibdem 0.4, kept to compare).
+#include <mpi.h>
+
 #include <array>
 #include <memory>
 #include <vector>
@@ -59,6 +61,20 @@ struct StructBox {
   }
 };
 
+// The ranks' shares of a system (issue 19): rank r solves the points whose
+// grid index along `axis` lies in [first[r], first[r + 1]) (grid indices,
+// as StructBox's lo and hi; a rank whose share misses the box solves
+// nothing). Every rank passes the whole box's rows and receives the whole
+// solution, the same bits on every rank. Empty `first`: one process solves
+// the whole box (MPI_COMM_SELF). Only "multigrid" is divided; "bicgstab"
+// solves the whole box on every rank.
+struct SystemRanks {
+  MPI_Comm comm = MPI_COMM_SELF;
+  int axis = 0;
+  std::vector<int> first;  // ranks + 1 grid indices along axis
+  bool divided() const { return first.size() > 2; }
+};
+
 template <int D>
 class StructSystem {
  public:
@@ -79,6 +95,7 @@ class StructSystem {
 
 template <int D>
 std::unique_ptr<StructSystem<D>> make_struct_system(LinearSolverKind kind, const StructBox<D>& box, int threads,
-                                                    SystemKind system = SystemKind::General);
+                                                    SystemKind system = SystemKind::General,
+                                                    const SystemRanks& ranks = {});
 
 }  // namespace ibdem

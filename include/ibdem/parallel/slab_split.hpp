@@ -37,4 +37,9 @@ int slab_axis(const Box& box, const Vec<D>& gravity);
 template <int D>
 SlabSplit balanced_slabs(const Box& box, int axis, const std::vector<Vec<D>>& x, int ranks, double min_width);
 
+// A grid's cells per slab: slab r holds the cells of the split axis whose
+// centre lies in [cut[r], cut[r + 1]), indices first[r] .. first[r + 1] - 1
+// (n cells of size h from `lower`; ranks + 1 indices, 0 first and n last).
+std::vector<int> cells_of_slabs(const SlabSplit& split, double lower, double h, int n);
+
 }  // namespace ibdem

@@ -23,5 +23,8 @@ int broadcast(int x);
 // `comm`: summed on rank 0 and broadcast, so every rank holds the same
 // bits (what replicated state needs; MPI_Allreduce does not promise it).
 void sum_everywhere(MPI_Comm comm, std::vector<double>& values);
+// A duplicate of MPI_COMM_WORLD for hypre's solvers on several ranks (their
+// messages apart from the run's own), made on first use.
+MPI_Comm solver_comm();
 
 }  // namespace ibdem
