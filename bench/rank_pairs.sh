@@ -4,7 +4,8 @@
 # REPEATS times; the stepping loop's particle-steps per second from each
 # run's report.json (loop_wall_seconds: as LIGGGHTS's "Loop time", without
 # the start-up of mpirun and of the scene) and the whole process's wall
-# time; medians and the ratios of the medians.
+# time; medians and the ratios of the medians. With gas, also the gas
+# step's share of the loop and its linear solves (report.json timings).
 #
 #   bash bench/rank_pairs.sh SCENE.toml [REPEATS]
 #   bash bench/rank_pairs.sh ../shared/bench/ibdem/w1.toml 5
@@ -27,7 +28,7 @@ run() {  # name ranks threads -> "loop_rate whole_wall"
     mpirun --oversubscribe --bind-to core -np "$2" "$ibdem" run "$scene" --out "$d" --overwrite --threads "$3" --quiet ${IBDEM_ARGS:-} > "$d.log" 2>&1
   fi
   t1=$(date +%s.%N)
-  python3 -c "import json;r=json.load(open('$d/report.json'));print(r['particle_steps_per_second'], $t1 - $t0)"
+  python3 -c "import json;r=json.load(open('$d/report.json'));t=r['timings'];print(r['particle_steps_per_second'], $t1 - $t0, t['gas'], t.get('gas_phases', {}).get('linear_solver', 0))"
 }
 declare -a r11 r21 r12
 for k in $(seq "$reps"); do
@@ -45,4 +46,7 @@ for name, x, (rate, wall) in zip(names, rows, med):
 print(f"2 ranks / 1 rank: loop {med[1][0] / med[0][0]:.3f}, whole process {med[0][1] / med[1][1]:.3f}")
 print(f"1 rank x 2 threads / 1 rank: loop {med[2][0] / med[0][0]:.3f}, whole process {med[0][1] / med[2][1]:.3f}")
 print(f"2 ranks x 1 thread / 1 rank x 2 threads: loop {med[1][0] / med[2][0]:.3f}")
+if any(r[2] > 0 for x in rows for r in x):  # with gas: rank 0's gas step and its linear solves, s
+    for name, x in zip(names, rows):
+        print(f"{name:20s} gas {st.median(r[2] for r in x):8.3f} s, of it linear solves {st.median(r[3] for r in x):8.3f} s")
 PY

@@ -47,6 +47,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
     p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
   }
   const std::optional<SlabSplit> split = plan_ranks(p, resume);  // under mpirun: this rank's slab
+  if (split) split_ = *split;
   dt_ = resolve_time_step(s);
   if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
     depth_ = D == 2 ? s.depth.value_or(1.0) : 1.0;
@@ -155,9 +156,8 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   gset.void_floor = floor;
   gset.interstitial_at_bodies = dem_ && !bodies_.empty() && gs.coupling_at_bodies == atbodies::Model::Fluid;
   if (ranks_ > 1) {  // the linear systems shared out along the particles' slabs (the grid stays whole)
-    const SlabSplit& split = dem_->halo()->split();
-    const int a = split.axis;
-    gset.linear_ranks = {solver_comm(), a, cells_of_slabs(split, grid.lower[a], grid.h[a], grid.n[a])};
+    const int a = split_.axis;
+    gset.linear_ranks = {solver_comm(), a, cells_of_slabs(split_, grid.lower[a], grid.h[a], grid.n[a])};
   }
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());

@@ -17,14 +17,14 @@ template <int D>
 std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const StateReader*) {
   const int n = mpi_ranks();
   if (n == 1) return std::nullopt;
-  const std::string why = " is not divided between MPI ranks yet (issue 19): run this scene on one rank";
-  if (s_.species.empty()) throw InputError(s_.file + ": a scene of the gas alone" + why);
   Box box;
   box.lower = s_.lower;
   box.upper = s_.upper;
   box.periodic = s_.periodic;
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s_.gravity[k];
+  if (s_.species.empty() && s_.gas) return gas_slabs(box, g, n);
+  if (s_.species.empty()) throw InputError(s_.file + ": a scene without particles or gas has nothing to share between MPI ranks");
   double rmin = 1e300, rmax = 0;
   for (double r : p.radius) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
   const double ghost = 2 * rmax + s_.dem.skin * rmin;  // the pair cut-off of the neighbor list
@@ -44,6 +44,30 @@ std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const 
   return split;
 }
 
+// The gas alone: nothing to balance but the cells, whole on every rank; the
+// slabs (equal cell counts along the axis a bed would be cut along) share
+// out its linear systems.
+template <int D>
+SlabSplit Simulation<D>::gas_slabs(const Box& box, const Vec<D>& g, int n) {
+  const int axis = slab_axis<D>(box, g), cells = s_.gas->cells[axis];
+  if (cells < n)
+    throw InputError(s_.file + ": [gas] cells has " + std::to_string(cells) + " along " + "xyz"[axis] + ", too few for " +
+                     std::to_string(n) + " MPI ranks (each needs a plane of cells): at most " + std::to_string(cells));
+  SlabSplit split;
+  split.axis = axis;
+  split.ranks = n;
+  split.periodic = s_.periodic[axis];
+  const double h = (s_.upper[axis] - s_.lower[axis]) / cells;
+  for (int r = 0; r <= n; ++r) split.cut.push_back(r == n ? s_.upper[axis] : s_.lower[axis] + (r * cells / n) * h);
+  ranks_ = n;
+  std::ostringstream d;
+  d << n << " MPI ranks, the gas alone: the grid whole on every rank, its linear systems shared along " << "xyz"[axis]
+    << ": cells";
+  for (int f : cells_of_slabs(split, s_.lower[axis], h, cells)) d << " " << f;
+  decomposition_ = d.str();
+  return split;
+}
+
 template <int D>
 double Simulation<D>::all_max(double x) const {
   return ranks_ > 1 ? dem_->halo()->max(x) : x;
@@ -56,7 +80,7 @@ double Simulation<D>::all_sum(double x) const {
 
 template <int D>
 void Simulation<D>::gather(bool checkpoint) {
-  if (ranks_ == 1) return;
+  if (ranks_ == 1 || !dem_) return;  // the gas alone: rank 0's gas is every rank's
   const DemSolver<D>& dem = *dem_;
   const std::size_t n = dem.owned();
   const int wf = s_.output.contact_force ? D : 0, wz = s_.output.coordination_number ? 1 : 0;
@@ -116,7 +140,7 @@ void Simulation<D>::release_gathered() {
 
 template <int D>
 void Simulation<D>::gather_health() {
-  if (ranks_ == 1) return;
+  if (ranks_ == 1 || !dem_) return;
   const DemSolver<D>& dem = *dem_;
   const ParticleHalo<D>& halo = *dem.halo();
   gathered_ke_ = halo.sum(dem.kinetic_energy());

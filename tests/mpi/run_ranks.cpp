@@ -15,6 +15,7 @@
 // particles land (chaos: docs/scaling.md), which is why the run ends there.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "csv_data.hpp"
@@ -94,12 +95,69 @@ TEST_CASE("2 and 4 ranks write the probes, frames and report of one rank", "[mpi
   }
 }
 
+TEST_CASE("the gas alone on 2 and 4 ranks follows one rank to round-off", "[mpi][run][gas]") {
+  // scenes/cylinder_crossflow_2d.toml (240 x 160 cells, the cylinder, Re
+  // 100) for 80 gas steps: the grid whole on every rank, its pressure
+  // corrections shared out (docs/parallel.md). Each quantity within 1e-9
+  // of its vector's largest magnitude over the run: the cylinder's gas
+  // force, its torque (against the largest force x the radius, 1 mm), the
+  // wake's velocity, pressure and density (hypre's sums in another order:
+  // round-off; measured: printed). The flow is symmetric: the lift, the
+  // torque and the wake's cross velocity are round-off themselves (1e-9 N
+  // against 2.6e-7 N of drag), so they are measured against the vector,
+  // not their own size.
+  const std::string scene = std::string(IBDEM_SOURCE_DIR) + "/scenes/cylinder_crossflow_2d.toml";
+  const std::string args = " --end-time 0.01 --quiet --threads 1";
+  const std::string one = ibdem::test::fresh_dir("mpi_run", "gas_one");
+  const auto r1 = run_ibdem("run " + scene + " --out " + one + args);
+  INFO(r1.out);
+  REQUIRE(r1.code == 0);
+  using Cols = std::vector<std::string>;
+  struct Group {
+    const char* probe;
+    Cols cols;    // the compared columns
+    Cols scale;   // the vector whose largest magnitude over the run is the scale
+    double arm;   // scale x arm (the torque: the radius)
+  };
+  const std::vector<Group> groups = {
+      {"cylinder", {"force_gas_x", "force_gas_y"}, {"force_gas_x", "force_gas_y"}, 1.0},
+      {"cylinder", {"torque_gas_z"}, {"force_gas_x", "force_gas_y"}, 1e-3},
+      {"wake", {"ux", "uy"}, {"ux", "uy"}, 1.0},
+      {"wake", {"p"}, {"p"}, 1.0},
+      {"wake", {"rho"}, {"rho"}, 1.0}};
+  for (int np : {2, 4}) {
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", "gas_ranks" + std::to_string(np));
+    const auto r = mpirun(np, "run " + scene + " --out " + dir + args);
+    INFO(np << " ranks: " << r.out);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find(std::to_string(np) + " MPI ranks, the gas alone") != std::string::npos);
+    CHECK(report_value(dir, "gas_steps") == report_value(one, "gas_steps"));
+    for (const Group& g : groups) {
+      const auto a = read_csv(one + "/probes/" + g.probe + ".csv"), b = read_csv(dir + "/probes/" + g.probe + ".csv");
+      REQUIRE(a.size() == b.size());
+      REQUIRE(a.size() > 10);
+      double scale = 0, d = 0;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        double m = 0;
+        for (const auto& c : g.scale) m += num(a[k], c) * num(a[k], c);
+        scale = std::max(scale, std::sqrt(m) * g.arm);
+        for (const auto& c : g.cols) d = std::max(d, std::abs(num(a[k], c) - num(b[k], c)));
+      }
+      std::printf("gas alone, %d ranks, %s %s: largest difference %.2g of the scale\n", np, g.probe,
+                  g.cols.front().c_str(), d / scale);
+      CHECK(scale > 0);
+      CHECK(d <= 1e-9 * scale);
+    }
+  }
+}
+
 TEST_CASE("on more than one rank, what is not divided yet is refused once, with exit 2", "[mpi][run]") {
   const std::string gas_alone = std::string(IBDEM_SOURCE_DIR) + "/scenes/cylinder_crossflow_2d.toml";
-  const auto g = mpirun(2, "run " + gas_alone + " --out " + ibdem::test::fresh_dir("mpi_run", "gas_alone") + " --quiet");
+  const auto g = mpirun(4, "run " + gas_alone + " --out " + ibdem::test::fresh_dir("mpi_run", "gas_alone") +
+                               " --quiet --set gas.cells=[3,160]");
   INFO(g.out);
   CHECK(g.code == 2);
-  CHECK(g.out.find("a scene of the gas alone is not divided between MPI ranks yet") != std::string::npos);
+  CHECK(g.out.find("[gas] cells has 3 along x, too few for 4 MPI ranks") != std::string::npos);
   const std::string dir = ibdem::test::fresh_dir("mpi_run", "resume");
   const auto r = mpirun(2, "run " + kBed + " --out " + dir + " --resume");  // nothing to resume
   INFO(r.out);

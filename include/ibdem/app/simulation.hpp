@@ -97,8 +97,8 @@ class Simulation {
   // of its slab of the domain before the DEM is built; relaxing overlaps,
   // settling and the steps then run divided; rank 0 writes checkpoints from
   // a gathered state, which any rank count resumes. The gas grid is whole on
-  // every rank, its linear systems shared out along the same slabs; a scene
-  // without particles is refused (InputError) on more than one rank.
+  // every rank, its linear systems shared out along the same slabs (a scene
+  // of the gas alone: slabs of equal cell counts, only its solves shared).
   int ranks() const { return ranks_; }
   // Collective: the particles, the walls' loads and the DEM's health from
   // every rank onto rank 0, for the outputs (probes, frames, report); with
@@ -182,8 +182,10 @@ class Simulation {
   double gathered_ke_ = 0, gathered_overlap_ = 0;
   std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0, gathered_count_ = 0;
   std::string decomposition_;
+  SlabSplit split_;  // the ranks' slabs (on more than one rank)
   // The slabs of this run's ranks (none on one rank); refuses what is not divided yet.
   std::optional<SlabSplit> plan_ranks(const Particles<D>& p, const StateReader* resume);
+  SlabSplit gas_slabs(const Box& box, const Vec<D>& gravity, int ranks);
   // The DEM's part of a checkpoint on several ranks (rank 0, after gather(true)).
   void save_dem_gathered(StateWriter& w) const;
   // This rank's value, or every rank's largest or sum (one rank: itself).
