@@ -152,6 +152,10 @@ void Simulation<D>::gather_health() {
 template <int D>
 void Simulation<D>::save_dem_gathered(StateWriter& w) const {
   if (!gathered_springs_) throw RunError("a checkpoint on several ranks needs the springs gathered first (a bug)");
+  if (gathered_walls_at_ == 0 && gathered_width_ == gathered_walls_width_) {  // the rows are the whole of it: no copy
+    dem_->save_gathered(w, gathered_, gathered_extra_, gathered_records_, gathered_loads_);
+    return;
+  }
   const std::size_t n = gathered_.size(), ww = static_cast<std::size_t>(gathered_walls_width_);
   std::vector<double> rows;
   rows.reserve(n * ww);
