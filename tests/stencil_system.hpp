@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "field_difference.hpp"
 #include "ibdem/gas/struct_system.hpp"
 
 namespace ibdem::test {
@@ -65,16 +66,6 @@ StencilSystem<D> stencil_system(const StructBox<D>& box, double coupling, double
   const Eigen::VectorXd x = lu.solve(Eigen::Map<const Eigen::VectorXd>(sys.b.data(), static_cast<Eigen::Index>(n)));
   sys.exact.assign(x.data(), x.data() + n);
   return sys;
-}
-
-// max |x - y| / max |y|.
-inline double max_relative_difference(const std::vector<double>& x, const std::vector<double>& y) {
-  double err = 0, ref = 0;
-  for (std::size_t q = 0; q < y.size(); ++q) {
-    err = std::max(err, std::abs(x[q] - y[q]));
-    ref = std::max(ref, std::abs(y[q]));
-  }
-  return ref > 0 ? err / ref : err;
 }
 
 }  // namespace ibdem::test

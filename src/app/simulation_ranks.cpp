@@ -110,7 +110,6 @@ void Simulation<D>::gather(bool checkpoint) {
   gathered_any_ = true;
   gathered_width_ = width;
   gathered_walls_at_ = wf + wz;
-  gathered_walls_width_ = ww;
   gathered_springs_ = checkpoint;
   gathered_records_.clear();
   if (checkpoint) {  // the pair springs, each pair once, onto rank 0
@@ -152,18 +151,9 @@ void Simulation<D>::gather_health() {
 template <int D>
 void Simulation<D>::save_dem_gathered(StateWriter& w) const {
   if (!gathered_springs_) throw RunError("a checkpoint on several ranks needs the springs gathered first (a bug)");
-  if (gathered_walls_at_ == 0 && gathered_width_ == gathered_walls_width_) {  // the rows are the whole of it: no copy
-    dem_->save_gathered(w, gathered_, gathered_extra_, gathered_records_, gathered_loads_);
-    return;
-  }
-  const std::size_t n = gathered_.size(), ww = static_cast<std::size_t>(gathered_walls_width_);
-  std::vector<double> rows;
-  rows.reserve(n * ww);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double* at = gathered_extra_.data() + i * gathered_width_ + gathered_walls_at_;
-    rows.insert(rows.end(), at, at + ww);
-  }
-  dem_->save_gathered(w, gathered_, rows, gathered_records_, gathered_loads_);
+  // Each particle's checkpoint row sits in its gathered row after the frame columns: read in place.
+  dem_->save_gathered(w, gathered_, gathered_extra_.data() + gathered_walls_at_,
+                      static_cast<std::size_t>(gathered_width_), gathered_records_, gathered_loads_);
 }
 
 template <int D>

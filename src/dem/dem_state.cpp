@@ -113,7 +113,7 @@ void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
 }
 
 template <int D>
-void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const std::vector<double>& wall_rows,
+void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const double* rows, std::size_t stride,
                                  const std::vector<PairRecord<D>>& records,
                                  const std::vector<WallLoad<Vec<D>>>& loads) const {
   Particles<D>::for_each_field(
@@ -144,8 +144,8 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
   const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
   std::vector<Vec<D>> xb(n), fe(ext_ ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
-    std::memcpy(&xb[i], wall_rows.data() + i * width + width - D, sizeof(Vec<D>));
-    if (ext_) std::memcpy(&fe[i], wall_rows.data() + i * width + width - 2 * D, sizeof(Vec<D>));
+    std::memcpy(&xb[i], rows + i * stride + width - D, sizeof(Vec<D>));
+    if (ext_) std::memcpy(&fe[i], rows + i * stride + width - 2 * D, sizeof(Vec<D>));
   }
   w.array("dem/neighbor/build_positions", xb);
   const std::size_t nw = walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
@@ -154,7 +154,7 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const 
     ContactStore<D> store;
     store.assign(n, rolling_);
     for (std::size_t i = 0; i < n; ++i) {
-      const double* row = wall_rows.data() + i * width + k * per;
+      const double* row = rows + i * stride + k * per;
       std::memcpy(&store.hist[i], row, sizeof(store.hist[i]));
       if (rolling_) std::memcpy(&store.roll[i], row + h, sizeof(store.roll[i]));
     }
@@ -323,12 +323,12 @@ template void DemSolver<3>::load_state(const StateReader&);
 template std::vector<PairRecord<2>> DemSolver<2>::pair_records() const;
 template int DemSolver<2>::checkpoint_row_width() const;
 template void DemSolver<2>::append_checkpoint_rows(std::vector<double>&) const;
-template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, const std::vector<double>&,
+template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, const double*, std::size_t,
                                           const std::vector<PairRecord<2>>&, const std::vector<WallLoad<Vec<2>>>&) const;
 template std::vector<PairRecord<3>> DemSolver<3>::pair_records() const;
 template int DemSolver<3>::checkpoint_row_width() const;
 template void DemSolver<3>::append_checkpoint_rows(std::vector<double>&) const;
-template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, const std::vector<double>&,
+template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, const double*, std::size_t,
                                           const std::vector<PairRecord<3>>&, const std::vector<WallLoad<Vec<3>>>&) const;
 
 }  // namespace ibdem

@@ -133,8 +133,8 @@ class HypreSystem final : public StructSystem<D> {
   void share(const SystemRanks& ranks) {
     comm_ = ranks.comm;
     axis_ = ranks.axis;
-    int rank = 0, n = 1;
-    MPI_Comm_rank(comm_, &rank);
+    int n = 1;
+    MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &n);
     if (static_cast<int>(ranks.first.size()) != n + 1)
       throw std::logic_error("SystemRanks: first holds " + std::to_string(ranks.first.size()) + " indices for " +
@@ -143,7 +143,7 @@ class HypreSystem final : public StructSystem<D> {
       const int lo = std::max(box_.lo[axis_], ranks.first[r]), hi = std::min(box_.hi[axis_], ranks.first[r + 1] - 1);
       shares_.push_back({lo, hi});
     }
-    const auto [lo, hi] = shares_[rank];
+    const auto [lo, hi] = shares_[rank_];
     empty_ = hi < lo;
     lo_[axis_] = lo;
     hi_[axis_] = hi;
@@ -183,10 +183,8 @@ class HypreSystem final : public StructSystem<D> {
   // This rank's values of a whole-box array (`width` per point), for hypre.
   double* mine(const std::vector<double>& all, int width, std::vector<double>& buf) const {
     if (shares_.empty()) return const_cast<double*>(all.data());
-    int rank = 0;
-    MPI_Comm_rank(comm_, &rank);
-    buf.resize(share_size(rank) * width);
-    for_share(rank, [&](std::size_t k, std::size_t q) { std::copy_n(&all[q * width], width, &buf[k * width]); });
+    buf.resize(share_size(rank_) * width);
+    for_share(rank_, [&](std::size_t k, std::size_t q) { std::copy_n(&all[q * width], width, &buf[k * width]); });
     return buf.data();
   }
   // hypre's solution onto the whole box, on every rank (each rank's share
@@ -196,12 +194,10 @@ class HypreSystem final : public StructSystem<D> {
       check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data()), "solution");
       return;
     }
-    int rank = 0;
-    MPI_Comm_rank(comm_, &rank);
-    x_mine_.resize(share_size(rank));
+    x_mine_.resize(share_size(rank_));
     if (!empty_) check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x_mine_.data()), "solution");
     gathered_.resize(starts_.back());
-    MPI_Allgatherv(x_mine_.data(), counts_[rank], MPI_DOUBLE, gathered_.data(), counts_.data(), starts_.data(),
+    MPI_Allgatherv(x_mine_.data(), counts_[rank_], MPI_DOUBLE, gathered_.data(), counts_.data(), starts_.data(),
                    MPI_DOUBLE, comm_);
     for (int r = 0; r < static_cast<int>(shares_.size()); ++r)
       for_share(r, [&](std::size_t k, std::size_t q) { x[q] = gathered_[starts_[r] + k]; });
@@ -297,7 +293,7 @@ class HypreSystem final : public StructSystem<D> {
   StructBox<D> box_;
   int threads_;
   MPI_Comm comm_ = MPI_COMM_SELF;  // one process: the whole box; else the ranks' (SystemRanks)
-  int axis_ = 0;
+  int axis_ = 0, rank_ = 0;                  // the ranks' axis; this rank in comm_
   std::vector<std::pair<int, int>> shares_;  // per rank: its grid indices along axis_ (empty: one process)
   std::vector<int> counts_, starts_;         // points per rank's share, and their offsets
   bool empty_ = false;                       // this rank's share misses the box

@@ -29,30 +29,15 @@
 #include "gas_fixture.hpp"
 #include "ibdem/coupling/gas_particle_coupling.hpp"
 #include "ibdem/util/mpi_env.hpp"
+#include "field_difference.hpp"
 #include "random_bed.hpp"
+#include "rank_fields.hpp"
 
 using namespace ibdem;
 
 namespace {
 
 int rank_of(double x, double L, int ranks) { return std::min(ranks - 1, static_cast<int>(x / L * ranks)); }
-
-// Whether every rank holds the same field, bit for bit.
-bool same_on_every_rank(const std::vector<double>& f) {
-  std::vector<double> lo(f), hi(f);
-  MPI_Allreduce(MPI_IN_PLACE, lo.data(), static_cast<int>(lo.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(MPI_IN_PLACE, hi.data(), static_cast<int>(hi.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return lo == hi;
-}
-
-double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0, s = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    d = std::max(d, std::abs(a[k] - b[k]));
-    s = std::max(s, std::abs(a[k]));
-  }
-  return s > 0 ? d / s : d;
-}
 
 template <int D>
 void coupling_case(std::array<int, D> n, std::size_t count) {
@@ -120,12 +105,12 @@ void coupling_case(std::array<int, D> n, std::size_t count) {
     const auto& e2 = divided.void_fraction(mine, mine.size());
     one.deposit_drag(all, all.size(), gas_one);
     divided.deposit_drag(mine, mine.size(), gas_ranks);
-    same = same && same_on_every_rank(e2);
-    worst_field = std::max(worst_field, relative_difference(e1, e2));
+    same = same && test::same_on_every_rank(e2);
+    worst_field = std::max(worst_field, test::max_relative_difference(e1, e2));
     for (int a = 0; a < D; ++a) {
-      same = same && same_on_every_rank(divided.drag_coefficient()[a]) && same_on_every_rank(divided.drag_source()[a]);
-      worst_field = std::max(worst_field, relative_difference(one.drag_coefficient()[a], divided.drag_coefficient()[a]));
-      worst_field = std::max(worst_field, relative_difference(one.drag_source()[a], divided.drag_source()[a]));
+      same = same && test::same_on_every_rank(divided.drag_coefficient()[a]) && test::same_on_every_rank(divided.drag_source()[a]);
+      worst_field = std::max(worst_field, test::max_relative_difference(one.drag_coefficient()[a], divided.drag_coefficient()[a]));
+      worst_field = std::max(worst_field, test::max_relative_difference(one.drag_source()[a], divided.drag_source()[a]));
     }
     gas_one.step({&e1, &one.drag_coefficient(), &one.drag_source()});
     gas_ranks.step({&e2, &divided.drag_coefficient(), &divided.drag_source()});

@@ -24,18 +24,12 @@
 #include <cstdio>
 
 #include "ibdem/util/mpi_env.hpp"
+#include "rank_fields.hpp"
 #include "stencil_system.hpp"
 
 using namespace ibdem;
 
 namespace {
-
-bool same_on_every_rank(const std::vector<double>& f) {
-  std::vector<double> lo(f), hi(f);
-  MPI_Allreduce(MPI_IN_PLACE, lo.data(), static_cast<int>(lo.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(MPI_IN_PLACE, hi.data(), static_cast<int>(hi.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return lo == hi;
-}
 
 template <int D>
 void check_shared(const StructBox<D>& box, double coupling, int axis, bool uneven, SystemKind kind) {
@@ -65,7 +59,7 @@ void check_shared(const StructBox<D>& box, double coupling, int axis, bool uneve
                 D, n, kind == SystemKind::General ? "BiCGSTAB+PFMG" : "PFMG", axis, uneven ? " (uneven)" : "", itsr,
                 its1, to_exact, to_one);
   INFO(D << "-D, axis " << axis << (uneven ? ", uneven" : "") << ", iterations " << itsr << " against " << its1);
-  CHECK(same_on_every_rank(xr));
+  CHECK(test::same_on_every_rank(xr));
   CHECK(to_exact <= 1e-9);
   CHECK(to_one <= 1e-12);
   CHECK(itsr <= its1 + 1);

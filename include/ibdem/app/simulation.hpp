@@ -174,7 +174,7 @@ class Simulation {
   int ranks_ = 1;
   Particles<D> gathered_;
   std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), wall springs
-  int gathered_width_ = 0, gathered_walls_at_ = 0, gathered_walls_width_ = 0;  // columns of gathered_extra_
+  int gathered_width_ = 0, gathered_walls_at_ = 0;  // columns of gathered_extra_ (the checkpoint rows from walls_at_)
   bool gathered_springs_ = false;  // the last gather was one for a checkpoint
   bool gathered_any_ = false;      // a gather since the last release_gathered()
   std::vector<PairRecord<D>> gathered_records_;

@@ -120,10 +120,11 @@ class DemSolver {
   int checkpoint_row_width() const;
   void append_checkpoint_rows(std::vector<double>& out) const;
   // The DEM's part of a checkpoint from a state gathered on rank 0: every
-  // particle in id order, its rows (checkpoint_row_width()),
-  // the pair springs as records; no neighbor list: it is built afresh when
-  // the checkpoint is read, on any number of ranks (load_state).
-  void save_gathered(StateWriter& w, const Particles<D>& all, const std::vector<double>& wall_rows,
+  // particle in id order, its row (checkpoint_row_width() doubles, particle
+  // i's at rows + i * stride: read in place from the gathered buffer), the
+  // pair springs as records; no neighbor list: it is built afresh when the
+  // checkpoint is read, on any number of ranks (load_state).
+  void save_gathered(StateWriter& w, const Particles<D>& all, const double* rows, std::size_t stride,
                      const std::vector<PairRecord<D>>& records, const std::vector<WallLoad<Vec<D>>>& loads) const;
 
  private:
