@@ -139,8 +139,8 @@ ibdem_test(unit_placed_shape SOURCES unit/placed_shape.cpp LIBS ibdem_geometry)
 
 # MPI (issue 19): Catch2 programs run under mpirun on 1, 2 and 4 ranks
 # (--oversubscribe: the 2-core CI machine; as root), as NAME_1, NAME_2, NAME_4.
-function(ibdem_mpi_test name source)
-  ibdem_test(${name} SOURCES ${source} NO_CTEST)
+function(ibdem_mpi_test name source)  # further arguments: libraries
+  ibdem_test(${name} SOURCES ${source} NO_CTEST LIBS ${ARGN})
   foreach(np 1 2 4)
     add_test(NAME ${name}_${np}
              COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:${name}>)
@@ -148,8 +148,8 @@ function(ibdem_mpi_test name source)
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
   endforeach()
 endfunction()
-# The DEM divided between ranks against one process.
-ibdem_mpi_test(mpi_dem_decomposition mpi/dem_decomposition.cpp)
+# The DEM divided between ranks against one process; its checkpoint in pieces.
+ibdem_mpi_test(mpi_dem_decomposition mpi/dem_decomposition.cpp ibdem_io)
 # The gas-particle coupling with the particles divided, against one process.
 ibdem_mpi_test(mpi_coupling_ranks mpi/coupling_ranks.cpp)
 # The gas's multigrid solve shared out between ranks, against one process.

@@ -342,6 +342,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
     rec.status = "failed";
     rec.message = "the run failed at t = " + Json::number(static_cast<double>(rec.step) * dt) + " s: " + e.what();
   }
+  if (ranks > 1) sim.close_checkpoint();  // a checkpoint that failed: the others stop serving its pieces
   if (others_waiting) broadcast(kRanksStop);
   if (ranks > 1) sim.gather(true);  // the state at the stop, for its checkpoint, finish() and the report
   const double sim_time = static_cast<double>(rec.step) * dt;
@@ -357,6 +358,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
       rec.message = e.what();
     }
   }
+  if (ranks > 1) sim.close_checkpoint();
   // A write that fails from here on fails the run too, without hiding the
   // failure that came first.
   auto failed_write = [&](const RunError& e) {

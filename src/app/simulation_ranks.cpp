@@ -81,27 +81,22 @@ double Simulation<D>::all_sum(double x) const {
 template <int D>
 void Simulation<D>::gather(bool checkpoint) {
   if (ranks_ == 1 || !dem_) return;  // the gas alone: rank 0's gas is every rank's
+  if (pieces_) throw RunError("a gather while the last checkpoint's pieces are still served (a bug)");
   const DemSolver<D>& dem = *dem_;
   const std::size_t n = dem.owned();
   const int wf = s_.output.contact_force ? D : 0, wz = s_.output.coordination_number ? 1 : 0;
-  const int ww = checkpoint ? dem.checkpoint_row_width() : 0;
-  const int width = wf + wz + ww;
+  const int width = wf + wz;
   std::vector<double> extra;
-  extra.reserve(n * width);
-  if (width > 0 && width == ww) {
-    dem.append_checkpoint_rows(extra);  // the rows are the whole of extra: no second copy
-  } else if (width > 0) {
+  if (width > 0) {
+    extra.reserve(n * width);
     std::vector<Vec<D>> fc;
     std::vector<int> z;
-    std::vector<double> walls;
     if (wf) fc = dem.contact_force_sum();
     if (wz) z = dem.coordination_numbers();
-    if (ww) dem.append_checkpoint_rows(walls);
     for (std::size_t i = 0; i < n; ++i) {
       if (wf)
         for (int k = 0; k < D; ++k) extra.push_back(fc[i][k]);
       if (wz) extra.push_back(z[i]);
-      if (ww) extra.insert(extra.end(), walls.begin() + i * ww, walls.begin() + (i + 1) * ww);
     }
   }
   const ParticleHalo<D>& halo = *dem.halo();
@@ -109,31 +104,32 @@ void Simulation<D>::gather(bool checkpoint) {
   gathered_count_ = gathered_.size();
   gathered_any_ = true;
   gathered_width_ = width;
-  gathered_walls_at_ = wf + wz;
-  gathered_springs_ = checkpoint;
-  gathered_records_.clear();
-  if (checkpoint) {  // the pair springs, each pair once, onto rank 0
-    const std::vector<PairRecord<D>> mine = dem.pair_records();
-    const int bytes = static_cast<int>(mine.size() * sizeof(PairRecord<D>));
-    std::vector<int> sizes(ranks_), starts(ranks_ + 1, 0);
-    MPI_Gather(&bytes, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, halo.comm());
-    for (int r = 0; r < ranks_; ++r) starts[r + 1] = starts[r] + sizes[r];
-    if (halo.rank() == 0) gathered_records_.resize(starts[ranks_] / sizeof(PairRecord<D>));
-    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, gathered_records_.data(), sizes.data(), starts.data(), MPI_BYTE, 0,
-                halo.comm());
-  }
   gathered_loads_ = dem.total_wall_loads();
   gather_health();
+  if (!checkpoint) return;
+  // The checkpoint's rows and pair springs stay where they are: rank 0
+  // fetches them in pieces while it writes (save_dem_gathered).
+  pieces_ = std::make_unique<CheckpointPieces<D>>(dem);
+  if (halo.rank() == 0) return;
+  pieces_->serve();
+  pieces_.reset();
+}
+
+template <int D>
+void Simulation<D>::close_checkpoint() {
+  if (!pieces_) return;
+  pieces_->end();
+  pieces_.reset();
 }
 
 template <int D>
 void Simulation<D>::release_gathered() {
-  if (ranks_ == 1 || !gathered_any_) return;
+  if (ranks_ == 1) return;
+  close_checkpoint();
+  if (!gathered_any_) return;
   gathered_any_ = false;
   gathered_ = Particles<D>();
   std::vector<double>().swap(gathered_extra_);
-  std::vector<PairRecord<D>>().swap(gathered_records_);
-  gathered_springs_ = false;
   malloc_trim(0);  // glibc keeps freed heap otherwise
 }
 
@@ -150,10 +146,8 @@ void Simulation<D>::gather_health() {
 
 template <int D>
 void Simulation<D>::save_dem_gathered(StateWriter& w) const {
-  if (!gathered_springs_) throw RunError("a checkpoint on several ranks needs the springs gathered first (a bug)");
-  // Each particle's checkpoint row sits in its gathered row after the frame columns: read in place.
-  dem_->save_gathered(w, gathered_, gathered_extra_.data() + gathered_walls_at_,
-                      static_cast<std::size_t>(gathered_width_), gathered_records_, gathered_loads_);
+  if (!pieces_) throw RunError("a checkpoint on several ranks needs gather(true) first (a bug)");
+  dem_->save_gathered(w, gathered_, *pieces_, gathered_loads_);
 }
 
 template <int D>
@@ -195,7 +189,7 @@ std::vector<Vec<D>> Simulation<D>::contact_force_sum() const {
 template <int D>
 std::vector<int> Simulation<D>::coordination_numbers() const {
   if (ranks_ == 1) return dem_->coordination_numbers();
-  const int width = gathered_width_, at = gathered_walls_at_ - 1;  // the column before the wall springs
+  const int width = gathered_width_, at = width - 1;  // the last column
   std::vector<int> z(gathered_.size(), 0);
   if (!s_.output.coordination_number) return z;
   for (std::size_t i = 0; i < z.size(); ++i) z[i] = static_cast<int>(gathered_extra_[i * width + at]);
@@ -208,6 +202,7 @@ template double Simulation<2>::all_sum(double) const;
 template void Simulation<2>::gather(bool);
 template void Simulation<2>::gather_health();
 template void Simulation<2>::release_gathered();
+template void Simulation<2>::close_checkpoint();
 template void Simulation<2>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<2>>>& Simulation<2>::wall_loads() const;
 template double Simulation<2>::kinetic_energy() const;
@@ -222,6 +217,7 @@ template double Simulation<3>::all_sum(double) const;
 template void Simulation<3>::gather(bool);
 template void Simulation<3>::gather_health();
 template void Simulation<3>::release_gathered();
+template void Simulation<3>::close_checkpoint();
 template void Simulation<3>::save_dem_gathered(StateWriter&) const;
 template const std::vector<WallLoad<Vec<3>>>& Simulation<3>::wall_loads() const;
 template double Simulation<3>::kinetic_energy() const;

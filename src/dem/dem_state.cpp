@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "ibdem/dem/checkpoint_pieces.hpp"
 #include "ibdem/dem/dem_solver.hpp"
 #include "ibdem/util/error.hpp"
 
@@ -76,16 +77,23 @@ void DemSolver<D>::save_state(StateWriter& w) const {
 }
 
 template <int D>
-std::vector<PairRecord<D>> DemSolver<D>::pair_records() const {
-  std::vector<PairRecord<D>> out;
+void DemSolver<D>::pair_records(std::size_t& from, std::size_t at_least, std::vector<PairRecord<D>>& out) const {
   const std::size_t n = owned();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+  for (; from < n && out.size() < at_least; ++from)
+    for (std::uint32_t k = nl_.offset[from]; k < nl_.offset[from + 1]; ++k) {
       const std::uint32_t j = nl_.partner[k];
-      if (pairs_.hist[k].radius <= 0 || !pair_is_mine(static_cast<std::uint32_t>(i), j)) continue;
-      out.push_back({p_.id[i], p_.id[j], pairs_.hist[k], rolling_ ? pairs_.roll[k] : spin_zero<D>()});
+      if (pairs_.hist[k].radius <= 0 || !pair_is_mine(static_cast<std::uint32_t>(from), j)) continue;
+      out.push_back({p_.id[from], p_.id[j], pairs_.hist[k], rolling_ ? pairs_.roll[k] : spin_zero<D>()});
     }
-  return out;
+}
+
+template <int D>
+std::size_t DemSolver<D>::pair_record_count() const {
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < owned(); ++i)
+    for (std::uint32_t k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k)
+      c += pairs_.hist[k].radius > 0 && pair_is_mine(static_cast<std::uint32_t>(i), nl_.partner[k]);
+  return c;
 }
 
 template <int D>
@@ -95,13 +103,14 @@ int DemSolver<D>::checkpoint_row_width() const {
 }
 
 template <int D>
-void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
+void DemSolver<D>::append_checkpoint_rows(const std::uint32_t* which, std::size_t n, std::vector<double>& out) const {
   auto put = [&](const auto& v) {
     const auto* d = reinterpret_cast<const double*>(&v);
     out.insert(out.end(), d, d + sizeof(v) / sizeof(double));
   };
   const auto& xb = nl_.build_positions();
-  for (std::size_t i = 0; i < owned(); ++i) {
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t i = which[q];
     for (const auto* stores : {&walls_c_, &bodies_c_})
       for (const auto& w : *stores) {
         put(w.hist[i]);
@@ -113,62 +122,84 @@ void DemSolver<D>::append_checkpoint_rows(std::vector<double>& out) const {
 }
 
 template <int D>
-void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, const double* rows, std::size_t stride,
-                                 const std::vector<PairRecord<D>>& records,
-                                 const std::vector<WallLoad<Vec<D>>>& loads) const {
+void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, CheckpointPieces<D>& pieces,
+                                 const std::vector<WallLoad<Vec<D>>>& loads, std::size_t piece_bytes) const {
   Particles<D>::for_each_field(
       all, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));
   w.integer("dem/neighbor/builds", nl_.builds());
-  {  // one column of the records at a time (each as large as the records; 1e6 particles: ~3e6 records)
+  constexpr std::size_t h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
+  {  // the pair springs, rank by rank (rank 0's first), as one rank's gather would list them
+    const std::vector<std::uint64_t> counts = pieces.record_counts();
+    std::uint64_t total = 0;
+    for (auto c : counts) total += c;
+    const std::string at = "dem/contacts/records/";
+    w.begin_rows(at + "ids", 'i', total, 2);
+    w.begin_rows(at + "history", 'd', total, h);
+    if (rolling_) w.begin_rows(at + "rolling", 'd', total, sp);
+    std::vector<PairRecord<D>> piece;
     std::vector<std::int64_t> ids;
-    ids.reserve(2 * records.size());
-    for (const auto& rec : records) ids.insert(ids.end(), {rec.a, rec.b});
-    w.write("dem/contacts/records/ids", ids, 2);
+    std::vector<double> col;
+    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / sizeof(PairRecord<D>));
+    for (int r = 0; r < static_cast<int>(counts.size()); ++r)
+      for (pieces.records(r, per_piece, piece); !piece.empty(); pieces.records(r, per_piece, piece)) {
+        ids.clear();
+        for (const auto& rec : piece) ids.insert(ids.end(), {rec.a, rec.b});
+        w.put_rows(at + "ids", ids.data(), piece.size());
+        col.clear();
+        for (const auto& rec : piece) {
+          const auto* d = reinterpret_cast<const double*>(&rec.h);
+          col.insert(col.end(), d, d + h);
+        }
+        w.put_rows(at + "history", col.data(), piece.size());
+        if (!rolling_) continue;
+        col.clear();
+        for (const auto& rec : piece) {
+          const auto* d = reinterpret_cast<const double*>(&rec.roll);
+          col.insert(col.end(), d, d + sp);
+        }
+        w.put_rows(at + "rolling", col.data(), piece.size());
+      }
+    w.end_rows(at + "ids");
+    w.end_rows(at + "history");
+    if (rolling_) w.end_rows(at + "rolling");
   }
-  {
-    std::vector<contact::TangentialHistory<D>> hist;
-    hist.reserve(records.size());
-    for (const auto& rec : records) hist.push_back(rec.h);
-    w.array("dem/contacts/records/history", hist);
-  }
-  if (rolling_) {
-    std::vector<Spin<D>> roll;
-    roll.reserve(records.size());
-    for (const auto& rec : records) roll.push_back(rec.roll);
-    w.array("dem/contacts/records/rolling", roll);
-  }
-  // Rows of checkpoint_row_width() doubles per particle, by id: the wall
-  // springs, the body springs, the held drag (with gas), then the position
-  // at the last neighbor-list build.
+  // Rows of checkpoint_row_width() doubles per particle, by id, in id
+  // ranges: the wall springs, the body springs (each: history, rolling),
+  // the held drag (with gas), then the position at the last neighbor-list
+  // build. Each column group is its own entry, as save_state writes it.
   const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
-  std::vector<Vec<D>> xb(n), fe(ext_ ? n : 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::memcpy(&xb[i], rows + i * stride + width - D, sizeof(Vec<D>));
-    if (ext_) std::memcpy(&fe[i], rows + i * stride + width - 2 * D, sizeof(Vec<D>));
+  const std::size_t nw = walls_c_.size(), nb = bodies_c_.size(), per = h + (rolling_ ? sp : 0);
+  struct Column {
+    std::string name;
+    std::size_t at, width, rows;
+  };
+  std::vector<Column> cols;
+  for (std::size_t k = 0; k < nw + nb; ++k) {  // the walls', then the bodies' springs
+    const std::string at = k < nw ? "dem/contacts/wall_" + std::to_string(k) + "/" : "dem/bodies/" + std::to_string(k - nw) + "/";
+    cols.push_back({at + "history", k * per, h, n});
+    if (rolling_) cols.push_back({at + "rolling", k * per + h, sp, n});
+    if (k >= nw) w.array(at + "candidates", std::vector<std::uint32_t>{});  // searched afresh at the resume
   }
-  w.array("dem/neighbor/build_positions", xb);
-  const std::size_t nw = walls_c_.size(), h = sizeof(contact::TangentialHistory<D>) / sizeof(double);
-  const std::size_t per = h + (rolling_ ? sizeof(Spin<D>) / sizeof(double) : 0);
-  for (std::size_t k = 0; k < nw + bodies_c_.size(); ++k) {  // the walls', then the bodies' springs
-    ContactStore<D> store;
-    store.assign(n, rolling_);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double* row = rows + i * stride + k * per;
-      std::memcpy(&store.hist[i], row, sizeof(store.hist[i]));
-      if (rolling_) std::memcpy(&store.roll[i], row + h, sizeof(store.roll[i]));
-    }
-    if (k < nw) {
-      save_store(w, "dem/contacts/wall_" + std::to_string(k) + "/", store);
-    } else {
-      const std::string at = "dem/bodies/" + std::to_string(k - nw) + "/";
-      save_store(w, at, store);
-      w.array(at + "candidates", std::vector<std::uint32_t>{});  // searched afresh at the resume
+  cols.push_back({"dem/external_force", width - 2 * D, D, ext_ ? n : 0});
+  cols.push_back({"dem/neighbor/build_positions", width - D, D, n});
+  for (const Column& c : cols) w.begin_rows(c.name, 'd', c.rows, c.width);
+  const std::size_t span = std::max<std::size_t>(1, piece_bytes / (width * sizeof(double)));
+  std::vector<double> rows, col;
+  for (std::size_t first = 0; first < n; first += span) {
+    const std::size_t last = std::min(n, first + span);
+    pieces.rows(static_cast<std::int64_t>(first), static_cast<std::int64_t>(last), rows);
+    for (const Column& c : cols) {
+      if (c.rows == 0) continue;
+      col.resize((last - first) * c.width);
+      for (std::size_t i = 0; i < last - first; ++i)
+        std::memcpy(col.data() + i * c.width, rows.data() + i * width + c.at, c.width * sizeof(double));
+      w.put_rows(c.name, col.data(), last - first);
     }
   }
+  for (const Column& c : cols) w.end_rows(c.name);
   w.array("dem/bodies/search_position", body_cand_pos_);
   w.array("dem/bodies/search_rotation", body_cand_angle_);
-  w.array("dem/external_force", fe);
   save_wall_loads(w, loads);
 }
 
@@ -320,15 +351,17 @@ template void DemSolver<2>::save_state(StateWriter&) const;
 template void DemSolver<3>::save_state(StateWriter&) const;
 template void DemSolver<2>::load_state(const StateReader&);
 template void DemSolver<3>::load_state(const StateReader&);
-template std::vector<PairRecord<2>> DemSolver<2>::pair_records() const;
+template void DemSolver<2>::pair_records(std::size_t&, std::size_t, std::vector<PairRecord<2>>&) const;
+template std::size_t DemSolver<2>::pair_record_count() const;
 template int DemSolver<2>::checkpoint_row_width() const;
-template void DemSolver<2>::append_checkpoint_rows(std::vector<double>&) const;
-template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, const double*, std::size_t,
-                                          const std::vector<PairRecord<2>>&, const std::vector<WallLoad<Vec<2>>>&) const;
-template std::vector<PairRecord<3>> DemSolver<3>::pair_records() const;
+template void DemSolver<2>::append_checkpoint_rows(const std::uint32_t*, std::size_t, std::vector<double>&) const;
+template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, CheckpointPieces<2>&,
+                                          const std::vector<WallLoad<Vec<2>>>&, std::size_t) const;
+template void DemSolver<3>::pair_records(std::size_t&, std::size_t, std::vector<PairRecord<3>>&) const;
+template std::size_t DemSolver<3>::pair_record_count() const;
 template int DemSolver<3>::checkpoint_row_width() const;
-template void DemSolver<3>::append_checkpoint_rows(std::vector<double>&) const;
-template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, const double*, std::size_t,
-                                          const std::vector<PairRecord<3>>&, const std::vector<WallLoad<Vec<3>>>&) const;
+template void DemSolver<3>::append_checkpoint_rows(const std::uint32_t*, std::size_t, std::vector<double>&) const;
+template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, CheckpointPieces<3>&,
+                                          const std::vector<WallLoad<Vec<3>>>&, std::size_t) const;
 
 }  // namespace ibdem

@@ -81,9 +81,58 @@ struct CheckpointWriter::File {
   }
   void note(const std::string& name, char kind, char where, std::size_t width, std::size_t count, const void* data,
             std::size_t bytes) {
+    noted(name, kind, where, width, count, entry_hash(name, kind, count, width, data, bytes));
+  }
+  void noted(const std::string& name, char kind, char where, std::size_t width, std::size_t count, std::uint64_t hash) {
     std::ostringstream line;
     line << kind << " " << where << " " << width << " " << count;
-    index[name] = {line.str(), entry_hash(name, kind, count, width, data, bytes)};
+    index[name] = {line.str(), hash};
+  }
+  // An array being written in pieces (begin_rows .. end_rows): its hash
+  // grows as entry_hash would over the whole.
+  struct Stream {
+    hid_t ds = -1, type = -1;
+    char kind = 'd';
+    std::size_t rows = 0, width = 1, at = 0;
+    Hash hash;
+  };
+  std::map<std::string, Stream> streams;
+  Stream& stream(const std::string& name) {
+    auto it = streams.find(name);
+    if (it == streams.end()) throw RunError(tmp + ": checkpoint entry " + name + " written in pieces without begin_rows (a bug)");
+    return it->second;
+  }
+  template <typename T>
+  void piece(const std::string& name, const T* v, std::size_t rows, char kind) {
+    auto& st = stream(name);
+    if (st.kind != kind) throw RunError(tmp + ": checkpoint entry " + name + " given values of another kind (a bug)");
+    if (st.at + rows > st.rows) throw RunError(tmp + ": checkpoint entry " + name + " given more rows than begun (a bug)");
+    if (rows == 0) return;
+    const hid_t space = H5Dget_space(st.ds);
+    const hsize_t start[2] = {st.at, 0}, count[2] = {rows, st.width};
+    herr_t r = H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const hsize_t n = rows * st.width;
+    const hid_t mem = H5Screate_simple(1, &n, nullptr);
+    if (r >= 0) r = H5Dwrite(st.ds, st.type, mem, space, H5P_DEFAULT, v);
+    H5Sclose(mem);
+    H5Sclose(space);
+    check(r, "write " + name);
+    st.hash.add(v, n * sizeof(T));
+    st.at += rows;
+  }
+  // Large arrays: chunked (about 64k values), shuffled, deflated.
+  static hid_t creation(const std::vector<hsize_t>& dims, std::size_t count) {
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (!dims.empty() && count > 4096) {
+      std::vector<hsize_t> chunk = dims;
+      hsize_t rest = 1;
+      for (std::size_t k = 1; k < dims.size(); ++k) rest *= dims[k];
+      chunk[0] = std::min<hsize_t>(dims[0], std::max<hsize_t>(1, 65536 / std::max<hsize_t>(rest, 1)));
+      H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
+      H5Pset_shuffle(dcpl);
+      H5Pset_deflate(dcpl, 1);
+    }
+    return dcpl;
   }
   void fresh(const std::string& name) const {
     if (index.count(name)) throw RunError(tmp + ": checkpoint entry " + name + " written twice");
@@ -96,16 +145,7 @@ struct CheckpointWriter::File {
     std::size_t count = 1;
     for (hsize_t d : dims) count *= d;
     const hid_t space = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(int(dims.size()), dims.data(), nullptr);
-    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    if (!dims.empty() && count > 4096) {  // large arrays: chunked (about 64k values), shuffled, deflated
-      std::vector<hsize_t> chunk = dims;
-      hsize_t rest = 1;
-      for (std::size_t k = 1; k < dims.size(); ++k) rest *= dims[k];
-      chunk[0] = std::min<hsize_t>(dims[0], std::max<hsize_t>(1, 65536 / std::max<hsize_t>(rest, 1)));
-      H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
-      H5Pset_shuffle(dcpl);
-      H5Pset_deflate(dcpl, 1);
-    }
+    const hid_t dcpl = creation(dims, count);
     const hid_t ds = H5Dcreate2(id, name.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT);
     herr_t r = ds < 0 ? -1 : 0;
     if (ds >= 0 && count > 0) r = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
@@ -180,6 +220,8 @@ CheckpointWriter::CheckpointWriter(std::string path) : f_(std::make_unique<File>
 }
 
 CheckpointWriter::~CheckpointWriter() {
+  for (auto& [name, st] : f_->streams)
+    if (st.ds >= 0) H5Dclose(st.ds);
   if (f_->lcpl >= 0) H5Pclose(f_->lcpl);
   if (f_->id >= 0) H5Fclose(f_->id);
   if (!f_->committed) {
@@ -224,7 +266,59 @@ void CheckpointWriter::grid(const std::string& name, const std::vector<double>& 
   f_->dataset(name, H5T_NATIVE_DOUBLE, v.data(), dims, 1, sizeof(double), 'd', &shape);
 }
 
+void CheckpointWriter::begin_rows(const std::string& name, char kind, std::size_t rows, std::size_t width) {
+  File& f = *f_;
+  f.fresh(name);
+  if (f.streams.count(name)) throw RunError(f.tmp + ": checkpoint entry " + name + " begun twice (a bug)");
+  if ((kind != 'd' && kind != 'i') || width == 0) throw RunError(f.tmp + ": checkpoint entry " + name + ": bad kind or width (a bug)");
+  File::Stream st;
+  st.kind = kind;
+  st.type = kind == 'd' ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
+  st.rows = rows;
+  st.width = width;
+  // As entry_hash: the name, the kind, the count of values, the width, then the values.
+  st.hash.add(name);
+  st.hash.add(static_cast<std::uint64_t>(kind));
+  st.hash.add(static_cast<std::uint64_t>(rows * width));
+  st.hash.add(static_cast<std::uint64_t>(width));
+  const std::vector<hsize_t> dims = width > 1 ? std::vector<hsize_t>{rows, width} : std::vector<hsize_t>{rows};
+  const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+  const hid_t dcpl = File::creation(dims, rows * width);
+  // A piece rarely ends on a chunk's edge: room for the chunk it leaves half written.
+  const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+  H5Pset_chunk_cache(dapl, 1031, std::size_t{4} << 20, 1.0);
+  st.ds = H5Dcreate2(f.id, name.c_str(), st.type, space, f.lcpl, dcpl, dapl);
+  H5Pclose(dapl);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  f.check(st.ds < 0 ? -1 : 0, "create " + name);
+  f.streams.emplace(name, st);
+}
+
+
+void CheckpointWriter::put_rows(const std::string& name, const double* v, std::size_t rows) {
+  f_->piece(name, v, rows, 'd');
+}
+
+void CheckpointWriter::put_rows(const std::string& name, const std::int64_t* v, std::size_t rows) {
+  f_->piece(name, v, rows, 'i');
+}
+
+void CheckpointWriter::end_rows(const std::string& name) {
+  File& f = *f_;
+  auto& st = f.stream(name);
+  if (st.at != st.rows)
+    throw RunError(f.tmp + ": checkpoint entry " + name + " ended after " + std::to_string(st.at) + " of " +
+                   std::to_string(st.rows) + " rows (a bug)");
+  const herr_t r = H5Dclose(st.ds);
+  st.ds = -1;
+  f.check(r, "write " + name);
+  f.noted(name, st.kind, 'D', st.width, st.rows * st.width, st.hash.h);
+  f.streams.erase(name);
+}
+
 void CheckpointWriter::commit() {
+  if (!f_->streams.empty()) throw RunError(f_->tmp + ": checkpoint entry " + f_->streams.begin()->first + " not ended (a bug)");
   Hash all;
   std::ostringstream idx;
   for (const auto& [name, e] : f_->index) {

@@ -21,9 +21,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
+#include <set>
 
 #include "dem_fixture.hpp"
+#include "ibdem/dem/checkpoint_pieces.hpp"
+#include "ibdem/io/checkpoint_file.hpp"
 #include "ibdem/parallel/slab_split.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
@@ -141,4 +145,83 @@ TEST_CASE("a bed stepped on N ranks ends where one process puts it, within 1e-9 
     CHECK(all_worst < 1e-9);
     CHECK(load_err <= 1e-9 * load_scale);
   }
+}
+
+// A checkpoint on several ranks is written by rank 0 from pieces fetched
+// from every rank (dem/checkpoint_pieces.hpp): rows by id range, pair
+// springs rank by rank. Written with pieces of ~1 kB (a few particles or
+// records each: hundreds of requests, none on a chunk's edge) and of 64 MB
+// (one of each), every entry must be the same bytes; each rank's own rows
+// must be in the file at its particles' ids; and every pair spring of every
+// rank must be there once.
+TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[mpi][dem][restart]") {
+  ensure_mpi();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (ranks == 1) {
+    SUCCEED("one rank writes its checkpoint whole (save_state)");
+    return;
+  }
+  const Bed bed = make_bed();
+  DemSolver<3> par = solver(bed);
+  double rmax = 0;
+  for (double r : bed.p.radius) rmax = std::max(rmax, r);
+  par.distribute(MPI_COMM_WORLD, balanced_slabs<3>(bed.box, 0, bed.p.x, ranks, 2 * (2 * rmax + bed.run.skin)));
+  for (int s = 0; s < 200; ++s) par.step();
+  Particles<3> all;
+  std::vector<double> no_extra;
+  par.halo()->gather_to_root(par.particles(), par.owned(), {}, 0, all, no_extra);
+  const auto loads = par.total_wall_loads();
+  const std::string dir = "mpi_checkpoint_pieces_" + std::to_string(ranks);
+  if (rank == 0) std::filesystem::create_directories(dir);
+  const std::uint64_t mine = par.pair_record_count();
+  std::uint64_t records = 0;
+  MPI_Allreduce(&mine, &records, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+  CHECK(records > 200);  // springs to check (389 after the 200 steps: ~30 pieces of ~1 kB)
+  for (const std::size_t bytes : {std::size_t{1000}, std::size_t{64} << 20}) {
+    CheckpointPieces<3> pieces(par);
+    if (rank == 0) {
+      CheckpointWriter w(dir + "/pieces_" + std::to_string(bytes) + ".h5");
+      par.save_gathered(w, all, pieces, loads, bytes);
+      w.commit();
+      pieces.end();
+    } else {
+      pieces.serve();
+    }
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const CheckpointReader small(dir + "/pieces_1000.h5"), one(dir + "/pieces_" + std::to_string(std::size_t{64} << 20) + ".h5");
+  if (rank == 0) {
+    REQUIRE(small.names() == one.names());
+    for (const auto& name : one.names()) {
+      INFO(name);
+      CHECK(small.bytes(name) == one.bytes(name));
+    }
+  }
+  // This rank's rows (their last D values: the position at the last build) at their ids.
+  const std::vector<double> xb = small.read_doubles("dem/neighbor/build_positions", 3);
+  REQUIRE(xb.size() == 3 * bed.p.size());
+  const int width = par.checkpoint_row_width();
+  std::vector<double> row;
+  std::size_t wrong = 0;
+  for (std::uint32_t i = 0; i < par.owned(); ++i) {
+    row.clear();
+    par.append_checkpoint_rows(&i, 1, row);
+    const std::int64_t id = par.particles().id[i];
+    for (int k = 0; k < 3; ++k) wrong += row[width - 3 + k] != xb[3 * id + k];
+  }
+  CHECK(wrong == 0);
+  // Every rank's pair springs, each once.
+  const std::vector<std::int64_t> ids = small.read_integers("dem/contacts/records/ids");
+  REQUIRE(ids.size() == 2 * records);
+  std::set<std::pair<std::int64_t, std::int64_t>> in_file;
+  for (std::size_t k = 0; k < records; ++k) in_file.insert({ids[2 * k], ids[2 * k + 1]});
+  CHECK(in_file.size() == records);
+  std::vector<PairRecord<3>> own;
+  std::size_t from = 0, missing = 0;
+  par.pair_records(from, SIZE_MAX, own);
+  REQUIRE(own.size() == mine);
+  for (const auto& r : own) missing += !in_file.count({r.a, r.b});
+  CHECK(missing == 0);
 }

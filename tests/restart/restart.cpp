@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -242,6 +243,65 @@ TEST_CASE("a checkpoint write that does not finish leaves the last good one", "[
   CHECK(r.read_text("t") == "first");
   std::vector<std::int64_t> ints;
   CHECK_THROWS_AS(r.array("missing", ints), ibdem::InputError);
+}
+
+// A multi-rank checkpoint's rows and pair springs arrive in pieces
+// (dem/checkpoint_pieces.hpp): each entry written so must read back as the
+// same entry written whole, byte for byte (CheckpointReader::bytes), and
+// its checksum must verify. The sizes straddle the writer's chunks (65,536
+// values, deflated) with pieces that end inside them, and include an empty
+// entry; misuse is refused rather than written.
+TEST_CASE("an entry written in pieces reads as the same entry written whole", "[restart]") {
+  const std::string d = fresh_dir("pieces");
+  fs::create_directories(d);
+  const std::size_t rows = 50'001, width = 4;
+  std::vector<double> v(rows * width);
+  std::vector<std::int64_t> ids(rows * 2);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = std::sin(0.001 * k) * 1e-3 + k;
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k * 7919 % 100'003);
+  {
+    ibdem::CheckpointWriter w(d + "/whole.h5");
+    w.write("rows", v, width);
+    w.write("ids", ids, 2);
+    w.write("empty", std::vector<double>{}, 3);
+    w.commit();
+  }
+  {
+    ibdem::CheckpointWriter w(d + "/pieces.h5");
+    w.begin_rows("rows", 'd', rows, width);
+    w.begin_rows("ids", 'i', rows, 2);
+    w.begin_rows("empty", 'd', 0, 3);
+    std::size_t at = 0, piece = 1;
+    while (at < rows) {  // pieces of 1, 2, 4, ... 8192 rows, then 8192 each: none on a chunk's edge
+      const std::size_t n = std::min(rows - at, piece);
+      w.put_rows("rows", v.data() + at * width, n);
+      w.put_rows("ids", ids.data() + at * 2, n);
+      at += n;
+      piece = std::min<std::size_t>(2 * piece, 8192);
+    }
+    w.end_rows("empty");
+    w.end_rows("ids");
+    w.end_rows("rows");
+    w.commit();
+  }
+  const CheckpointReader whole(d + "/whole.h5"), pieces(d + "/pieces.h5");  // both verify their checksums
+  REQUIRE(pieces.names() == whole.names());
+  for (const auto& name : whole.names()) {
+    INFO(name);
+    CHECK(pieces.bytes(name) == whole.bytes(name));
+  }
+  CHECK(pieces.read_doubles("rows", width) == v);
+
+  ibdem::CheckpointWriter w(d + "/bad.h5");
+  w.begin_rows("a", 'd', 3, 1);
+  const double x[4] = {1, 2, 3, 4};
+  CHECK_THROWS_AS(w.put_rows("a", x, 4), ibdem::RunError);  // more rows than begun
+  CHECK_THROWS_AS(w.put_rows("a", ids.data(), 1), ibdem::RunError);  // integers into doubles
+  w.put_rows("a", x, 2);
+  CHECK_THROWS_AS(w.end_rows("a"), ibdem::RunError);  // 2 of 3 rows
+  CHECK_THROWS_AS(w.put_rows("never begun", x, 1), ibdem::RunError);
+  w.begin_rows("b", 'd', 1, 1);
+  CHECK_THROWS_AS(w.commit(), ibdem::RunError);  // an entry not ended
 }
 
 TEST_CASE("settling is kept at once: killed after it, --resume ends as the uninterrupted run", "[restart]") {

@@ -15,8 +15,9 @@
 
 #include "ibdem/app/stability.hpp"
 #include "ibdem/coupling/gas_particle_coupling.hpp"
-#include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/dem/checkpoint_pieces.hpp"
 #include "ibdem/dem/dem_solver.hpp"
+#include "ibdem/gas/gas_solver.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/parallel/slab_split.hpp"
@@ -87,10 +88,14 @@ class Simulation {
   // gather, on rank 0; it stays after release_gathered()).
   std::size_t particle_count() const { return ranks_ > 1 ? gathered_count_ : particles().size(); }
   // On more than one rank, once the outputs have read them: the gathered
-  // particles, their rows and the pair springs handed back to the system
-  // (rank 0 held all particles between outputs; the next gather brings
-  // them), and on every rank the buffers the gather packed.
+  // particles handed back to the system (rank 0 held all particles between
+  // outputs; the next gather brings them), and on every rank the buffers
+  // the gather packed; a checkpoint's session closed (close_checkpoint).
   void release_gathered();
+  // Rank 0, after gather(true) and its checkpoint (or none): the other
+  // ranks leave gather(true), where they served the checkpoint's pieces.
+  // release_gathered() does it too; again, or on one rank: nothing.
+  void close_checkpoint();
 
   // MPI ranks (issue 19; simulation_ranks.cpp). Under mpirun every rank
   // makes (or reads from the checkpoint) the same particles and keeps those
@@ -102,7 +107,9 @@ class Simulation {
   int ranks() const { return ranks_; }
   // Collective: the particles, the walls' loads and the DEM's health from
   // every rank onto rank 0, for the outputs (probes, frames, report); with
-  // `checkpoint`, the contact springs too, for save_state() on rank 0.
+  // `checkpoint`, then a session in which save_state() on rank 0 fetches
+  // the contact springs in pieces (dem/checkpoint_pieces.hpp): the other
+  // ranks return only once rank 0 calls close_checkpoint().
   void gather(bool checkpoint = false);
   // Collective: the DEM's health only (energy, contacts, overlap), for a
   // progress line.
@@ -173,11 +180,12 @@ class Simulation {
   // On more than one rank (simulation_ranks.cpp): the gathered view.
   int ranks_ = 1;
   Particles<D> gathered_;
-  std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), wall springs
-  int gathered_width_ = 0, gathered_walls_at_ = 0;  // columns of gathered_extra_ (the checkpoint rows from walls_at_)
-  bool gathered_springs_ = false;  // the last gather was one for a checkpoint
-  bool gathered_any_ = false;      // a gather since the last release_gathered()
-  std::vector<PairRecord<D>> gathered_records_;
+  std::vector<double> gathered_extra_;  // per particle: contact force sum (D), coordination (1), as output asks
+  int gathered_width_ = 0;              // columns of gathered_extra_
+  bool gathered_any_ = false;           // a gather since the last release_gathered()
+  // After gather(true): the session in which rank 0 fetches the checkpoint's
+  // rows and pair springs (the other ranks serve inside gather(true)).
+  std::unique_ptr<CheckpointPieces<D>> pieces_;
   std::vector<WallLoad<Vec<D>>> gathered_loads_;
   double gathered_ke_ = 0, gathered_overlap_ = 0;
   std::size_t gathered_contacts_ = 0, gathered_pairs_ = 0, gathered_count_ = 0;

@@ -19,6 +19,9 @@
 
 namespace ibdem {
 
+template <int D>
+class CheckpointPieces;  // dem/checkpoint_pieces.hpp
+
 // The particles of a checkpoint (dem_state.cpp), in their stored order.
 template <int D>
 void load_particles(const StateReader& r, Particles<D>& p);
@@ -111,21 +114,26 @@ class DemSolver {
   // Force and impulse on every wall summed over the ranks (collective).
   std::vector<WallLoad<Vec<D>>> total_wall_loads() const;
 
-  // Checkpoints on several ranks (dem_state.cpp): this rank's share of the
-  // contact state for rank 0 to write. The active pair springs of its
-  // particles, each pair once over all ranks (where the smaller id is);
-  // per particle, checkpoint_row_width() doubles: its wall springs and its
-  // position at the last neighbor-list build.
-  std::vector<PairRecord<D>> pair_records() const;
+  // Checkpoints on several ranks (dem_state.cpp, checkpoint_pieces.hpp):
+  // this rank's share of the contact state for rank 0 to write. The active
+  // pair springs of its particles, each pair once over all ranks (where the
+  // smaller id is), appended to `out` from owned particle `from` on, whole
+  // particles at a time until `out` holds at least `at_least` (`from`
+  // advanced past them); how many there are in all.
+  void pair_records(std::size_t& from, std::size_t at_least, std::vector<PairRecord<D>>& out) const;
+  std::size_t pair_record_count() const;
+  // Per particle, checkpoint_row_width() doubles: its wall and body
+  // springs, its held drag (with gas) and its position at the last
+  // neighbor-list build; appended for owned particles which[0 .. n).
   int checkpoint_row_width() const;
-  void append_checkpoint_rows(std::vector<double>& out) const;
-  // The DEM's part of a checkpoint from a state gathered on rank 0: every
-  // particle in id order, its row (checkpoint_row_width() doubles, particle
-  // i's at rows + i * stride: read in place from the gathered buffer), the
-  // pair springs as records; no neighbor list: it is built afresh when the
-  // checkpoint is read, on any number of ranks (load_state).
-  void save_gathered(StateWriter& w, const Particles<D>& all, const double* rows, std::size_t stride,
-                     const std::vector<PairRecord<D>>& records, const std::vector<WallLoad<Vec<D>>>& loads) const;
+  void append_checkpoint_rows(const std::uint32_t* which, std::size_t n, std::vector<double>& out) const;
+  // The DEM's part of a checkpoint on several ranks, on rank 0: the
+  // particles gathered there (every one, in id order), their rows and the
+  // pair springs (as records) fetched from every rank in pieces; no
+  // neighbor list: it is built afresh when the checkpoint is read, on any
+  // number of ranks (load_state). Pieces of about `piece_bytes` each.
+  void save_gathered(StateWriter& w, const Particles<D>& all, CheckpointPieces<D>& pieces,
+                     const std::vector<WallLoad<Vec<D>>>& loads, std::size_t piece_bytes = std::size_t{4} << 20) const;
 
  private:
   struct ThreadScratch;

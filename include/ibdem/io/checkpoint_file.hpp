@@ -35,6 +35,10 @@ class CheckpointWriter final : public StateWriter {
   void scalar(const std::string& name, double x) override;
   void integer(const std::string& name, std::int64_t x) override;
   void grid(const std::string& name, const std::vector<double>& v, const GridShape& shape) override;
+  void begin_rows(const std::string& name, char kind, std::size_t rows, std::size_t width) override;
+  void put_rows(const std::string& name, const double* v, std::size_t rows) override;
+  void put_rows(const std::string& name, const std::int64_t* v, std::size_t rows) override;
+  void end_rows(const std::string& name) override;
   // Writes the checksum, closes and renames; throws RunError on I/O failure.
   void commit();
 

@@ -40,6 +40,16 @@ class StateWriter {
   };
   virtual void grid(const std::string& name, const std::vector<double>& v, const GridShape&) { write(name, v, 1); }
 
+  // An array written in pieces of whole rows, first row first, so that the
+  // writer never holds all of it (a checkpoint on several ranks, rank 0
+  // fetching the rows from every rank): begin_rows, put_rows until `rows`
+  // rows are given, end_rows. Read back as if written whole by write().
+  virtual void begin_rows(const std::string& name, char kind /* 'd' or 'i' */, std::size_t rows,
+                          std::size_t width) = 0;
+  virtual void put_rows(const std::string& name, const double* v, std::size_t rows) = 0;
+  virtual void put_rows(const std::string& name, const std::int64_t* v, std::size_t rows) = 0;
+  virtual void end_rows(const std::string& name) = 0;
+
   // Any array of doubles, Vec<D>, or integers.
   template <typename T>
   void array(const std::string& name, const std::vector<T>& v) {
