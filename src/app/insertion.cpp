@@ -137,6 +137,10 @@ void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p, con
       for (const auto& fp : files[k]) dmax = std::max(dmax, fp.diameter);
     }
   PlacementGrid<D> grid(s, dmax);
+  std::size_t count = p.size();
+  for (std::size_t k = 0; k < s.species.size(); ++k)
+    count += s.species[k].file.empty() ? static_cast<std::size_t>(s.species[k].count) : files[k].size();
+  p.reserve(count);  // no doubling of every field on the way (1e6 particles: ~170 MB; docs/parallel.md)
   std::int64_t next_id = 0;
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const SpeciesSpec& sp = s.species[k];
@@ -167,6 +171,7 @@ void create_particles(const Scene& s, std::mt19937_64& rng, Particles<D>& p, con
         }
         p.add(x, v, w0, 0.5 * fp.diameter, m.density, sp.material, next_id++);
       }
+      std::vector<FileParticle>().swap(files[k]);  // read: its memory back
       continue;
     }
     // Random sequential insertion, largest first for a denser reachable packing.

@@ -147,7 +147,7 @@ void Simulation<D>::gather_health() {
 template <int D>
 void Simulation<D>::save_dem_gathered(StateWriter& w) const {
   if (!pieces_) throw RunError("a checkpoint on several ranks needs gather(true) first (a bug)");
-  dem_->save_gathered(w, gathered_, *pieces_, gathered_loads_);
+  dem_->save_gathered(w, *pieces_, gathered_loads_);
 }
 
 template <int D>

@@ -18,6 +18,8 @@ CheckpointPieces<D>::CheckpointPieces(const DemSolver<D>& dem) : dem_(dem) {
   comm_ = halo->comm();
   rank_ = halo->rank();
   MPI_Comm_size(comm_, &ranks_);
+  const std::uint64_t mine = dem.owned();
+  MPI_Allreduce(&mine, &total_, 1, MPI_UINT64_T, MPI_SUM, comm_);
   const auto& id = dem.particles().id;
   by_id_.resize(dem.owned());
   std::iota(by_id_.begin(), by_id_.end(), 0u);

@@ -4,6 +4,7 @@
 // the same order: bit-identical with the same thread count.
 #include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "ibdem/dem/checkpoint_pieces.hpp"
 #include "ibdem/dem/dem_solver.hpp"
@@ -96,21 +97,43 @@ std::size_t DemSolver<D>::pair_record_count() const {
   return c;
 }
 
+namespace {
+// A particle field's values per particle in a checkpoint row: doubles as
+// they are, an integer as one int64 in the bits of a double.
+template <typename T>
+constexpr std::size_t row_doubles() {
+  return std::is_integral_v<T> ? 1 : sizeof(T) / sizeof(double);
+}
+}  // namespace
+
 template <int D>
 int DemSolver<D>::checkpoint_row_width() const {
   constexpr int h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
-  return static_cast<int>(walls_c_.size() + bodies_c_.size()) * (h + (rolling_ ? sp : 0)) + (ext_ ? D : 0) + D;
+  int fields = 0;
+  Particles<D>::for_each_field(p_, [&](const ParticleField&, const auto& a) {
+    fields += static_cast<int>(row_doubles<std::decay_t<decltype(a[0])>>());
+  });
+  return fields + static_cast<int>(walls_c_.size() + bodies_c_.size()) * (h + (rolling_ ? sp : 0)) + (ext_ ? D : 0) + D;
 }
 
 template <int D>
 void DemSolver<D>::append_checkpoint_rows(const std::uint32_t* which, std::size_t n, std::vector<double>& out) const {
   auto put = [&](const auto& v) {
-    const auto* d = reinterpret_cast<const double*>(&v);
-    out.insert(out.end(), d, d + sizeof(v) / sizeof(double));
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_integral_v<T>) {
+      const std::int64_t x = v;
+      double d;
+      std::memcpy(&d, &x, sizeof d);
+      out.push_back(d);
+    } else {
+      const auto* d = reinterpret_cast<const double*>(&v);
+      out.insert(out.end(), d, d + sizeof(v) / sizeof(double));
+    }
   };
   const auto& xb = nl_.build_positions();
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t i = which[q];
+    Particles<D>::for_each_field(p_, [&](const ParticleField&, const auto& a) { put(a[i]); });
     for (const auto* stores : {&walls_c_, &bodies_c_})
       for (const auto& w : *stores) {
         put(w.hist[i]);
@@ -122,10 +145,8 @@ void DemSolver<D>::append_checkpoint_rows(const std::uint32_t* which, std::size_
 }
 
 template <int D>
-void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, CheckpointPieces<D>& pieces,
+void DemSolver<D>::save_gathered(StateWriter& w, CheckpointPieces<D>& pieces,
                                  const std::vector<WallLoad<Vec<D>>>& loads, std::size_t piece_bytes) const {
-  Particles<D>::for_each_field(
-      all, [&](const ParticleField& f, const auto& a) { w.array(std::string("dem/particles/") + f.name, a); });
   w.integer("dem/steps", static_cast<std::int64_t>(steps_));
   w.integer("dem/neighbor/builds", nl_.builds());
   constexpr std::size_t h = sizeof(contact::TangentialHistory<D>) / sizeof(double), sp = sizeof(Spin<D>) / sizeof(double);
@@ -165,25 +186,33 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, Checkp
     if (rolling_) w.end_rows(at + "rolling");
   }
   // Rows of checkpoint_row_width() doubles per particle, by id, in id
-  // ranges: the wall springs, the body springs (each: history, rolling),
-  // the held drag (with gas), then the position at the last neighbor-list
-  // build. Each column group is its own entry, as save_state writes it.
-  const std::size_t n = all.size(), width = static_cast<std::size_t>(checkpoint_row_width());
+  // ranges: the particle's fields, its wall springs, its body springs (each:
+  // history, rolling), the held drag (with gas), then its position at the
+  // last neighbor-list build. Each column group is its own entry, as
+  // save_state writes it (integers as int64).
+  const std::size_t n = pieces.total(), width = static_cast<std::size_t>(checkpoint_row_width());
   const std::size_t nw = walls_c_.size(), nb = bodies_c_.size(), per = h + (rolling_ ? sp : 0);
   struct Column {
     std::string name;
     std::size_t at, width, rows;
+    char kind;
   };
   std::vector<Column> cols;
+  std::size_t at = 0;
+  Particles<D>::for_each_field(p_, [&](const ParticleField& f, const auto& a) {
+    using T = std::decay_t<decltype(a[0])>;
+    cols.push_back({std::string("dem/particles/") + f.name, at, row_doubles<T>(), n, std::is_integral_v<T> ? 'i' : 'd'});
+    at += row_doubles<T>();
+  });
   for (std::size_t k = 0; k < nw + nb; ++k) {  // the walls', then the bodies' springs
-    const std::string at = k < nw ? "dem/contacts/wall_" + std::to_string(k) + "/" : "dem/bodies/" + std::to_string(k - nw) + "/";
-    cols.push_back({at + "history", k * per, h, n});
-    if (rolling_) cols.push_back({at + "rolling", k * per + h, sp, n});
-    if (k >= nw) w.array(at + "candidates", std::vector<std::uint32_t>{});  // searched afresh at the resume
+    const std::string g = k < nw ? "dem/contacts/wall_" + std::to_string(k) + "/" : "dem/bodies/" + std::to_string(k - nw) + "/";
+    cols.push_back({g + "history", at + k * per, h, n, 'd'});
+    if (rolling_) cols.push_back({g + "rolling", at + k * per + h, sp, n, 'd'});
+    if (k >= nw) w.array(g + "candidates", std::vector<std::uint32_t>{});  // searched afresh at the resume
   }
-  cols.push_back({"dem/external_force", width - 2 * D, D, ext_ ? n : 0});
-  cols.push_back({"dem/neighbor/build_positions", width - D, D, n});
-  for (const Column& c : cols) w.begin_rows(c.name, 'd', c.rows, c.width);
+  cols.push_back({"dem/external_force", width - 2 * D, D, ext_ ? n : 0, 'd'});
+  cols.push_back({"dem/neighbor/build_positions", width - D, D, n, 'd'});
+  for (const Column& c : cols) w.begin_rows(c.name, c.kind, c.rows, c.width);
   const std::size_t span = std::max<std::size_t>(1, piece_bytes / (width * sizeof(double)));
   std::vector<double> rows, col;
   for (std::size_t first = 0; first < n; first += span) {
@@ -191,10 +220,16 @@ void DemSolver<D>::save_gathered(StateWriter& w, const Particles<D>& all, Checkp
     pieces.rows(static_cast<std::int64_t>(first), static_cast<std::int64_t>(last), rows);
     for (const Column& c : cols) {
       if (c.rows == 0) continue;
-      col.resize((last - first) * c.width);
+      col.resize((last - first) * c.width);  // 8-byte values: doubles, or int64 in their bits
       for (std::size_t i = 0; i < last - first; ++i)
         std::memcpy(col.data() + i * c.width, rows.data() + i * width + c.at, c.width * sizeof(double));
-      w.put_rows(c.name, col.data(), last - first);
+      if (c.kind == 'i') {
+        std::vector<std::int64_t> ints(col.size());
+        std::memcpy(ints.data(), col.data(), col.size() * sizeof(double));
+        w.put_rows(c.name, ints.data(), last - first);
+      } else {
+        w.put_rows(c.name, col.data(), last - first);
+      }
     }
   }
   for (const Column& c : cols) w.end_rows(c.name);
@@ -355,13 +390,13 @@ template void DemSolver<2>::pair_records(std::size_t&, std::size_t, std::vector<
 template std::size_t DemSolver<2>::pair_record_count() const;
 template int DemSolver<2>::checkpoint_row_width() const;
 template void DemSolver<2>::append_checkpoint_rows(const std::uint32_t*, std::size_t, std::vector<double>&) const;
-template void DemSolver<2>::save_gathered(StateWriter&, const Particles<2>&, CheckpointPieces<2>&,
+template void DemSolver<2>::save_gathered(StateWriter&, CheckpointPieces<2>&,
                                           const std::vector<WallLoad<Vec<2>>>&, std::size_t) const;
 template void DemSolver<3>::pair_records(std::size_t&, std::size_t, std::vector<PairRecord<3>>&) const;
 template std::size_t DemSolver<3>::pair_record_count() const;
 template int DemSolver<3>::checkpoint_row_width() const;
 template void DemSolver<3>::append_checkpoint_rows(const std::uint32_t*, std::size_t, std::vector<double>&) const;
-template void DemSolver<3>::save_gathered(StateWriter&, const Particles<3>&, CheckpointPieces<3>&,
+template void DemSolver<3>::save_gathered(StateWriter&, CheckpointPieces<3>&,
                                           const std::vector<WallLoad<Vec<3>>>&, std::size_t) const;
 
 }  // namespace ibdem

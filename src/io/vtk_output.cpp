@@ -69,12 +69,10 @@ void FrameSeries::write_particles(double t, const Particles<D>& p, const Particl
   const vtkIdType n = static_cast<vtkIdType>(p.size());
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
-  pts->SetNumberOfPoints(n);
   auto vec3 = [&](const char* name) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
     a->SetNumberOfComponents(3);
-    a->SetNumberOfTuples(n);
     return a;
   };
   auto vel = vec3("velocity"), omega = vec3("angular_velocity");
@@ -83,12 +81,33 @@ void FrameSeries::write_particles(double t, const Particles<D>& p, const Particl
   diam->SetNumberOfTuples(n);
   vtkNew<vtkIntArray> mat, band;
   mat->SetName("material");
-  mat->SetNumberOfTuples(n);
   band->SetName("band");
-  band->SetNumberOfTuples(n);
   vtkNew<vtkTypeInt64Array> id;
   id->SetName("id");
-  id->SetNumberOfTuples(n);
+  // The particles' own arrays where VTK's layout is theirs (the writer only
+  // reads them; save = 1: VTK never frees them): a frame of 1e6 particles
+  // copies 1e6 x 64 bytes less (docs/parallel.md, memory). 2-D positions
+  // and velocities gain a zero z: copied.
+  static_assert(sizeof(vtkTypeInt64) == sizeof(std::int64_t) && sizeof(int) == sizeof(std::int32_t));
+  mat->SetArray(const_cast<int*>(p.material.data()), n, 1);
+  band->SetArray(const_cast<int*>(p.band.data()), n, 1);
+  id->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(p.id.data())), n, 1);
+  if constexpr (D == 3) {
+    vtkNew<vtkDoubleArray> x;
+    x->SetNumberOfComponents(3);
+    auto in_place = [n](vtkDoubleArray* a, const std::vector<Vec<3>>& v) {
+      static_assert(sizeof(Vec<3>) == 3 * sizeof(double));
+      a->SetArray(const_cast<double*>(reinterpret_cast<const double*>(v.data())), 3 * n, 1);
+    };
+    in_place(x, p.x);
+    in_place(vel, p.v);
+    in_place(omega, p.w);
+    pts->SetData(x);
+  } else {
+    pts->SetNumberOfPoints(n);
+    vel->SetNumberOfTuples(n);
+    omega->SetNumberOfTuples(n);
+  }
   auto mat_name = name_array("material_name", n);
   vtkSmartPointer<vtkDoubleArray> fc;
   vtkSmartPointer<vtkIntArray> coord;
@@ -106,23 +125,13 @@ void FrameSeries::write_particles(double t, const Particles<D>& p, const Particl
   vtkNew<vtkUnstructuredGrid> grid;
   grid->Allocate(n);
   for (vtkIdType i = 0; i < n; ++i) {
-    double x[3] = {0, 0, 0}, v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
-    for (int k = 0; k < D; ++k) {
-      x[k] = p.x[i][k];
-      v[k] = p.v[i][k];
+    if constexpr (D == 2) {
+      const double x[3] = {p.x[i][0], p.x[i][1], 0}, v[3] = {p.v[i][0], p.v[i][1], 0}, w[3] = {0, 0, p.w[i]};
+      pts->SetPoint(i, x);
+      vel->SetTuple(i, v);
+      omega->SetTuple(i, w);
     }
-    if constexpr (D == 3) {
-      for (int k = 0; k < 3; ++k) w[k] = p.w[i][k];
-    } else {
-      w[2] = p.w[i];
-    }
-    pts->SetPoint(i, x);
-    vel->SetTuple(i, v);
-    omega->SetTuple(i, w);
     diam->SetValue(i, 2 * p.radius[i]);
-    mat->SetValue(i, p.material[i]);
-    band->SetValue(i, p.band[i]);
-    id->SetValue(i, p.id[i]);
     const auto m = static_cast<std::size_t>(p.material[i]);
     mat_name->SetValue(i, m < labels_.materials.size() ? labels_.materials[m] : std::to_string(m));
     if (fc) {

@@ -259,17 +259,18 @@ template <int D>
 void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, const std::vector<double>& extra,
                                      int width, Particles<D>& all, std::vector<double>& all_extra) const {
   std::size_t row = width * sizeof(double);
-  Particles<D>::for_each_field(p, [&](const ParticleField&, const auto& f) { row += sizeof(f[0]); });
+  Particles<D>::for_each_field(p, [&](const ParticleField& f, const auto& a) { row += f.output ? sizeof(a[0]) : 0; });
   // In chunks of about 1 MB, so that no rank holds a packed copy of all its
   // particles beside them (the 1e6-particle bed's memory, docs/parallel.md).
   const std::size_t per = std::max<std::size_t>(1, (std::size_t{1} << 20) / row);
   std::vector<char> chunk;
   auto pack_chunk = [&](std::size_t from) {
     const std::size_t to = std::min(n_own, from + per);
-    std::vector<std::uint32_t> rows(to - from);
-    for (std::size_t i = from; i < to; ++i) rows[i - from] = static_cast<std::uint32_t>(i);
     chunk.clear();
-    pack_rows(p, rows, {}, split_.axis, 0.0, chunk);
+    Particles<D>::for_each_field(p, [&](const ParticleField& f, const auto& a) {
+      if (f.output)
+        for (std::size_t i = from; i < to; ++i) put(chunk, a[i]);
+    });
     for (std::size_t k = from * width; k < to * width; ++k) put(chunk, extra[k]);
   };
   const std::uint64_t n_mine = n_own;
@@ -285,7 +286,10 @@ void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, c
     all_extra.clear();
     return;
   }
-  all.resize(total);
+  all = Particles<D>();
+  Particles<D>::for_each_field(all, [&](const ParticleField& f, auto& a) {
+    if (f.output) a.resize(total);
+  });
   all_extra.assign(total * width, 0.0);
   // Each chunk's rows straight to the place of their id (row k = id k).
   auto place = [&](const std::vector<char>& b) {
@@ -294,13 +298,14 @@ void ParticleHalo<D>::gather_to_root(const Particles<D>& p, std::size_t n_own, c
     std::size_t id_at = 0, field_at = 0;
     Particles<D>::for_each_field(all, [&](const ParticleField& f, const auto& a) {
       if (std::strcmp(f.name, "id") == 0) id_at = field_at;
-      field_at += n * sizeof(a[0]);
+      field_at += f.output ? n * sizeof(a[0]) : 0;
     });
     std::vector<std::int64_t> ids(n);
     std::memcpy(ids.data(), b.data() + id_at, n * sizeof(std::int64_t));
     const char* at = b.data();
-    Particles<D>::for_each_field(all, [&](const ParticleField&, auto& a) {
-      for (std::size_t k = 0; k < n; ++k) take(at, a[ids[k]]);
+    Particles<D>::for_each_field(all, [&](const ParticleField& f, auto& a) {
+      if (f.output)
+        for (std::size_t k = 0; k < n; ++k) take(at, a[ids[k]]);
     });
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < width; ++c) take(at, all_extra[ids[k] * width + c]);

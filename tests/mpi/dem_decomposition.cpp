@@ -151,9 +151,9 @@ TEST_CASE("a bed stepped on N ranks ends where one process puts it, within 1e-9 
 // from every rank (dem/checkpoint_pieces.hpp): rows by id range, pair
 // springs rank by rank. Written with pieces of ~1 kB (a few particles or
 // records each: hundreds of requests, none on a chunk's edge) and of 64 MB
-// (one of each), every entry must be the same bytes; each rank's own rows
-// must be in the file at its particles' ids; and every pair spring of every
-// rank must be there once.
+// (one of each), every entry must be the same bytes; each rank's own
+// particles (fields and rows) must be in the file at their ids; and every
+// pair spring of every rank must be there once.
 TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[mpi][dem][restart]") {
   ensure_mpi();
   int rank = 0, ranks = 1;
@@ -169,9 +169,6 @@ TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[m
   for (double r : bed.p.radius) rmax = std::max(rmax, r);
   par.distribute(MPI_COMM_WORLD, balanced_slabs<3>(bed.box, 0, bed.p.x, ranks, 2 * (2 * rmax + bed.run.skin)));
   for (int s = 0; s < 200; ++s) par.step();
-  Particles<3> all;
-  std::vector<double> no_extra;
-  par.halo()->gather_to_root(par.particles(), par.owned(), {}, 0, all, no_extra);
   const auto loads = par.total_wall_loads();
   const std::string dir = "mpi_checkpoint_pieces_" + std::to_string(ranks);
   if (rank == 0) std::filesystem::create_directories(dir);
@@ -183,7 +180,7 @@ TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[m
     CheckpointPieces<3> pieces(par);
     if (rank == 0) {
       CheckpointWriter w(dir + "/pieces_" + std::to_string(bytes) + ".h5");
-      par.save_gathered(w, all, pieces, loads, bytes);
+      par.save_gathered(w, pieces, loads, bytes);
       w.commit();
       pieces.end();
     } else {
@@ -199,8 +196,14 @@ TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[m
       CHECK(small.bytes(name) == one.bytes(name));
     }
   }
-  // This rank's rows (their last D values: the position at the last build) at their ids.
+  // Every particle once, in id order; this rank's own fields and rows (the
+  // last D values: the position at the last build) at their ids.
+  const std::vector<std::int64_t> file_id = small.read_integers("dem/particles/id");
+  REQUIRE(file_id.size() == bed.p.size());
+  for (std::size_t k = 0; k < file_id.size(); ++k) REQUIRE(file_id[k] == static_cast<std::int64_t>(k));
   const std::vector<double> xb = small.read_doubles("dem/neighbor/build_positions", 3);
+  const std::vector<double> x = small.read_doubles("dem/particles/x", 3), f = small.read_doubles("dem/particles/f", 3);
+  const std::vector<std::int64_t> mat = small.read_integers("dem/particles/material");
   REQUIRE(xb.size() == 3 * bed.p.size());
   const int width = par.checkpoint_row_width();
   std::vector<double> row;
@@ -209,7 +212,11 @@ TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[m
     row.clear();
     par.append_checkpoint_rows(&i, 1, row);
     const std::int64_t id = par.particles().id[i];
-    for (int k = 0; k < 3; ++k) wrong += row[width - 3 + k] != xb[3 * id + k];
+    for (int k = 0; k < 3; ++k) {
+      wrong += row[width - 3 + k] != xb[3 * id + k];
+      wrong += par.particles().x[i][k] != x[3 * id + k] || par.particles().f[i][k] != f[3 * id + k];
+    }
+    wrong += par.particles().material[i] != mat[id];
   }
   CHECK(wrong == 0);
   // Every rank's pair springs, each once.

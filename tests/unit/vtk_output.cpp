@@ -130,6 +130,44 @@ TEST_CASE("particle .vtu frames round-trip through vtkXMLUnstructuredGridReader"
   CHECK(s.str().find("frames/particles_000001.vtu") != std::string::npos);
 }
 
+// 3-D frames hand VTK the particles' own arrays (positions, velocities,
+// spins, ids, materials, bands: no copy); they must read back as written.
+TEST_CASE("3-D particle .vtu frames, written from the particles' own arrays, round-trip", "[unit][io]") {
+  fs::remove_all("vtk_output_3d");
+  Particles<3> p;
+  for (int i = 0; i < 40; ++i)
+    p.add({{1e-4 * i, 2e-4 * i, -3e-4 * i}}, {{0.1 * i, -0.2 * i, 0.3 * i}}, {{1.0 * i, 2.0 * i, -4.0 * i}},
+          5e-5 + 1e-7 * i, 2500, i % 2, 1000 + i);
+  for (int i = 0; i < 40; ++i) p.band[i] = i / 10;
+  FrameLabels labels;
+  labels.materials = {"glass", "bronze"};
+  FrameSeries series("vtk_output_3d", labels);
+  series.write_particles(0.0, p);
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName("vtk_output_3d/frames/particles_000000.vtu");
+  r->Update();
+  vtkUnstructuredGrid* g = r->GetOutput();
+  REQUIRE(g->GetNumberOfPoints() == 40);
+  REQUIRE(g->GetNumberOfCells() == 40);
+  vtkPointData* pd = g->GetPointData();
+  for (int i = 0; i < 40; ++i) {
+    double x[3];
+    g->GetPoint(i, x);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(x[k] == p.x[i][k]);
+      CHECK(pd->GetArray("velocity")->GetComponent(i, k) == p.v[i][k]);
+      CHECK(pd->GetArray("angular_velocity")->GetComponent(i, k) == p.w[i][k]);
+    }
+    CHECK(pd->GetArray("id")->GetTuple1(i) == 1000 + i);
+    CHECK(pd->GetArray("material")->GetTuple1(i) == i % 2);
+    CHECK(pd->GetArray("band")->GetTuple1(i) == i / 10);
+    CHECK(pd->GetArray("diameter")->GetTuple1(i) == 2 * p.radius[i]);
+  }
+  // The particles are untouched by the write.
+  CHECK(p.x[7][2] == -3e-4 * 7);
+  CHECK(p.id[39] == 1039);
+}
+
 TEST_CASE("gas .vti frames round-trip through vtkXMLImageDataReader", "[unit][io]") {
   fs::remove_all("vtk_gas");
   // A column with inflow: velocity, pressure and void fraction all vary.

@@ -79,7 +79,9 @@ class Simulation {
 
   // The particles (the DEM's, or none in a scene of the gas alone). On
   // more than one rank: all of them as of the last gather(), in id order, on
-  // rank 0 (empty elsewhere); the DEM's own are dem().particles().
+  // rank 0 (empty elsewhere), with only the fields the outputs read
+  // (ParticleField::output: no forces or masses); the DEM's own are
+  // dem().particles().
   bool has_particles() const { return dem_ != nullptr; }
   const Particles<D>& particles() const {
     return ranks_ > 1 ? gathered_ : dem_ ? dem_->particles() : no_particles_;

@@ -24,6 +24,8 @@ class CheckpointPieces {
   CheckpointPieces(const CheckpointPieces&) = delete;
   CheckpointPieces& operator=(const CheckpointPieces&) = delete;
 
+  // How many particles the ranks own together (ids 0 .. total() - 1).
+  std::uint64_t total() const { return total_; }
   // Rank 0. The checkpoint rows (DemSolver::checkpoint_row_width() doubles
   // each) of the particles with ids first .. last - 1, in id order; throws
   // RunError if an id in the range is on no rank.
@@ -51,6 +53,7 @@ class CheckpointPieces {
   MPI_Comm comm_;
   int rank_ = 0, ranks_ = 1;
   std::vector<std::uint32_t> by_id_;  // this rank's owned particles in id order
+  std::uint64_t total_ = 0;
   std::size_t record_cursor_ = 0;     // the next owned particle whose pair springs are sent
   bool ended_ = false;
 };

@@ -122,17 +122,18 @@ class DemSolver {
   // advanced past them); how many there are in all.
   void pair_records(std::size_t& from, std::size_t at_least, std::vector<PairRecord<D>>& out) const;
   std::size_t pair_record_count() const;
-  // Per particle, checkpoint_row_width() doubles: its wall and body
-  // springs, its held drag (with gas) and its position at the last
-  // neighbor-list build; appended for owned particles which[0 .. n).
+  // Per particle, checkpoint_row_width() doubles: its fields (an integer
+  // as an int64 in a double's bits), its wall and body springs, its held
+  // drag (with gas) and its position at the last neighbor-list build;
+  // appended for owned particles which[0 .. n).
   int checkpoint_row_width() const;
   void append_checkpoint_rows(const std::uint32_t* which, std::size_t n, std::vector<double>& out) const;
-  // The DEM's part of a checkpoint on several ranks, on rank 0: the
-  // particles gathered there (every one, in id order), their rows and the
-  // pair springs (as records) fetched from every rank in pieces; no
-  // neighbor list: it is built afresh when the checkpoint is read, on any
-  // number of ranks (load_state). Pieces of about `piece_bytes` each.
-  void save_gathered(StateWriter& w, const Particles<D>& all, CheckpointPieces<D>& pieces,
+  // The DEM's part of a checkpoint on several ranks, on rank 0: every
+  // particle in id order with its row, and the pair springs (as records),
+  // fetched from every rank in pieces; no neighbor list: it is built afresh
+  // when the checkpoint is read, on any number of ranks (load_state).
+  // Pieces of about `piece_bytes` each.
+  void save_gathered(StateWriter& w, CheckpointPieces<D>& pieces,
                      const std::vector<WallLoad<Vec<D>>>& loads, std::size_t piece_bytes = std::size_t{4} << 20) const;
 
  private:

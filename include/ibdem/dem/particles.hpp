@@ -17,6 +17,7 @@ struct ParticleField {
   const char* name;
   const char* frame_name;
   const char* unit;
+  bool output;  // read by the outputs (frames, probes, report): what a gathered view holds on several ranks
 };
 
 // Resizes a vector; when it must grow, to 5 % above the new size instead of
@@ -42,20 +43,23 @@ struct Particles {
   // (P: Particles<D>, const or not).
   template <typename P, typename F>
   static void for_each_field(P& p, F&& fn) {
-    fn(ParticleField{"x", "", "m"}, p.x);  // frames: the points
-    fn(ParticleField{"v", "velocity", "m/s"}, p.v);
-    fn(ParticleField{"f", "", "N"}, p.f);
-    fn(ParticleField{"w", "angular_velocity", "rad/s"}, p.w);
-    fn(ParticleField{"t", "", "N m"}, p.t);
-    fn(ParticleField{"radius", "", "m"}, p.radius);  // frames: the diameter
-    fn(ParticleField{"mass", "", "kg"}, p.mass);
-    fn(ParticleField{"inv_mass", "", "1/kg"}, p.inv_mass);
-    fn(ParticleField{"inv_inertia", "", "1/(kg m^2)"}, p.inv_inertia);
-    fn(ParticleField{"material", "material", "-"}, p.material);
-    fn(ParticleField{"band", "band", "-"}, p.band);
-    fn(ParticleField{"id", "id", "-"}, p.id);
+    fn(ParticleField{"x", "", "m", true}, p.x);  // frames: the points
+    fn(ParticleField{"v", "velocity", "m/s", true}, p.v);
+    fn(ParticleField{"f", "", "N", false}, p.f);
+    fn(ParticleField{"w", "angular_velocity", "rad/s", true}, p.w);
+    fn(ParticleField{"t", "", "N m", false}, p.t);
+    fn(ParticleField{"radius", "", "m", true}, p.radius);  // frames: the diameter
+    fn(ParticleField{"mass", "", "kg", false}, p.mass);
+    fn(ParticleField{"inv_mass", "", "1/kg", false}, p.inv_mass);
+    fn(ParticleField{"inv_inertia", "", "1/(kg m^2)", false}, p.inv_inertia);
+    fn(ParticleField{"material", "material", "-", true}, p.material);
+    fn(ParticleField{"band", "band", "-", true}, p.band);
+    fn(ParticleField{"id", "id", "-", true}, p.id);
   }
 
+  void reserve(std::size_t n) {
+    for_each_field(*this, [n](const ParticleField&, auto& a) { a.reserve(n); });
+  }
   void resize(std::size_t n) {
     for_each_field(*this, [n](const ParticleField&, auto& a) { grow_to(a, n); });
   }

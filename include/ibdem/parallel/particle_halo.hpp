@@ -65,6 +65,8 @@ class ParticleHalo {
   // Every rank's owned particles (the first n_own of p) on rank 0, in id
   // order, with `width` doubles per particle of `extra` beside them (row i
   // of all_extra belongs to all's particle i); elsewhere `all` is empty.
+  // Only the fields the outputs read (ParticleField::output); the others
+  // of `all` stay empty.
   void gather_to_root(const Particles<D>& p, std::size_t n_own, const std::vector<double>& extra, int width,
                       Particles<D>& all, std::vector<double>& all_extra) const;
 
