@@ -180,6 +180,30 @@ TEST_CASE("on more than one rank, what is not divided yet is refused once, with 
   CHECK(thin.out.find("too short for 4 slabs") != std::string::npos);
 }
 
+// On several ranks rank 0 writes the checkpoint while the others serve its
+// pieces (dem/checkpoint_pieces.hpp). A write that fails part-way (here the
+// file-size limit of every rank, 400 kB: the frames fit, the checkpoint of
+// ~560 kB does not) must end the session and the run, exit 1 naming the
+// file, on every rank, without a hang (`timeout` turns one into exit 124)
+// and without a partial file. TCP between the ranks: the shared-memory
+// transport's own files exceed the limit.
+TEST_CASE("a checkpoint that fails part-way on 2 and 4 ranks fails the run with exit 1, not a hang",
+          "[mpi][run][restart]") {
+  for (const int np : {2, 4}) {
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", "ckpt_fail_" + std::to_string(np));
+    const auto r = run_ibdem_shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 300 " +
+                                   std::string(IBDEM_MPIEXEC) + " --oversubscribe --mca btl self,tcp -np " +
+                                   std::to_string(np) + " sh -c 'ulimit -f 400; exec " + IBDEM_BINARY + " run " + kBed +
+                                   " --out " + dir + " --quiet --threads 1 --set output.checkpoint_interval=2e-4'");
+    INFO(np << " ranks: " << r.out);
+    CHECK(r.code == 1);
+    CHECK(r.out.find(dir + "/checkpoint.h5.tmp: HDF5 could not") != std::string::npos);
+    CHECK(report_value(dir, "status") == "\"failed\"");
+    CHECK_FALSE(fs::exists(fs::path(dir) / "checkpoint.h5.tmp"));
+    CHECK_FALSE(fs::exists(fs::path(dir) / "checkpoint.h5"));
+  }
+}
+
 // A run checkpointed on one rank continues on 2 and 4; one checkpointed on
 // 2 continues on 1 and 4: each ends within round-off of the uninterrupted
 // one-rank run, with the tolerances above. The resumed run builds its
