@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 #include "ibdem/util/error.hpp"
 
@@ -17,6 +18,9 @@ namespace {
 
 constexpr const char* kFormat = "ibdem checkpoint 3";  // 3: natural shapes, attributes, HDF5 strings
 constexpr const char* kFormat2 = "ibdem checkpoint 2";  // ibdem 0.5's first layout: still read
+// Arrays of more values than this are verified in pieces and read on demand.
+constexpr std::size_t kKeptValues = std::size_t{1} << 16;
+static_assert(std::is_same_v<hid_t, std::int64_t>);  // the reader keeps its file as an int64
 
 // FNV-1a, 64 bit.
 struct Hash {
@@ -396,7 +400,10 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     return nd == 2 && r >= 0;
   };
   // Format 3: a dataset of `count` values (text: `count` bytes of a string), or an attribute.
-  auto load3 = [&](const std::string& name, char kind, char where, std::size_t count, std::vector<char>& bytes) {
+  // A large dataset (more than kKeptValues values) is fed to `hash` piece
+  // by piece instead (when given) and left in the file: bytes stays empty.
+  auto load3 = [&](const std::string& name, char kind, char where, std::size_t count, std::vector<char>& bytes,
+                   Hash* hash) {
     const hid_t num = kind == 'd' ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
     if (where == 'A') {
       const auto cut = name.rfind('/');
@@ -432,6 +439,30 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
         bytes.resize(count);
         H5Tclose(mt);
       }
+    } else if (points == count && count > kKeptValues && hash) {
+      // Large: hashed in pieces of whole rows (the first axis), not kept.
+      const hid_t space = H5Dget_space(ds);
+      const int nd = H5Sget_simple_extent_ndims(space);
+      std::vector<hsize_t> dims(std::max(nd, 1), 1), start(dims.size(), 0), take;
+      H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+      const std::size_t per_row = count / std::max<hsize_t>(dims[0], 1);
+      const hsize_t rows_per = std::max<std::size_t>(1, kKeptValues / std::max<std::size_t>(per_row, 1));
+      std::vector<char> piece;
+      ok = true;
+      for (hsize_t r0 = 0; ok && r0 < dims[0]; r0 += rows_per) {
+        take = dims;
+        take[0] = std::min(rows_per, dims[0] - r0);
+        start[0] = r0;
+        const hsize_t n = take[0] * per_row;
+        piece.resize(n * 8);
+        const hid_t mem = H5Screate_simple(1, &n, nullptr);
+        ok = H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, take.data(), nullptr) >= 0 &&
+             H5Dread(ds, num, mem, space, H5P_DEFAULT, piece.data()) >= 0;
+        H5Sclose(mem);
+        if (ok) hash->add(piece.data(), piece.size());
+      }
+      H5Sclose(space);
+      bytes.clear();
     } else if (points == count) {
       bytes.assign(count * 8, 0);
       ok = count == 0 || H5Dread(ds, num, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) >= 0;
@@ -475,8 +506,15 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     e.kind = kind;
     std::vector<char> b;
     bool read = false;
+    // The entry's hash, begun as entry_hash begins it, for a large dataset read in pieces.
+    Hash piece_hash;
+    piece_hash.add(name);
+    piece_hash.add(static_cast<std::uint64_t>(kind));
+    piece_hash.add(static_cast<std::uint64_t>(count));
+    piece_hash.add(static_cast<std::uint64_t>(width));
+    const bool large = v3 && where == 'D' && (kind == 'd' || kind == 'i') && count > kKeptValues;
     if (v3) {
-      read = (kind == 'd' || kind == 'i' || kind == 't') && load3(name, kind, where, count, b);
+      read = (kind == 'd' || kind == 'i' || kind == 't') && load3(name, kind, where, count, b, large ? &piece_hash : nullptr);
     } else {
       std::size_t r = 0, w = 0;
       read = (kind == 'd'   ? load2(name, H5T_NATIVE_DOUBLE, 8, r, w, b)
@@ -491,10 +529,13 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
       break;
     }
     // Format 2 hashed rows and width, 3 the count and width.
-    all.add(v3 ? entry_hash(name, kind, count, width, b.data(), b.size())
-               : entry_hash(name, kind, rows, width, b.data(), b.size()));
+    all.add(large ? piece_hash.h
+            : v3  ? entry_hash(name, kind, count, width, b.data(), b.size())
+                  : entry_hash(name, kind, rows, width, b.data(), b.size()));
     e.width = width;
-    if (kind == 'd') {
+    if (large) {
+      e.lazy = count;
+    } else if (kind == 'd') {
       e.d.resize(count);
       std::memcpy(e.d.data(), b.data(), b.size());
     } else if (kind == 'i') {
@@ -506,15 +547,32 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     entries_[name] = std::move(e);
   }
   H5Tclose(byte_text);
-  H5Fclose(file);
   if (ok && hex(all.h) != checksum) {
     ok = false;
     why = "checksum mismatch (stored " + checksum + ", computed " + hex(all.h) + "): the file was altered or damaged";
   }
-  if (!ok) throw InputError(path_ + ": " + why + "; no state can be resumed from it");
+  if (!ok) {
+    H5Fclose(file);
+    throw InputError(path_ + ": " + why + "; no state can be resumed from it");
+  }
+  file_ = file;  // the lazy entries are read from it
 }
 
-CheckpointReader::~CheckpointReader() = default;
+CheckpointReader::~CheckpointReader() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+template <typename T>
+std::vector<T> CheckpointReader::from_file(const std::string& name, const Entry& e) const {
+  std::vector<T> v(e.lazy);
+  const hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  const hid_t type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
+  const bool ok = ds >= 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+  if (ds >= 0) H5Dclose(ds);
+  // Verified when the reader opened the file: a read that fails now is the file changing under the run.
+  if (!ok) fail("entry " + name + " could not be read again (the file changed or was removed while resuming)");
+  return v;
+}
 
 void CheckpointReader::fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
 
@@ -538,8 +596,12 @@ std::string CheckpointReader::bytes(const std::string& name) const {
   std::string b(1, e.kind);
   b += std::to_string(e.width);
   b += ':';
-  b.append(reinterpret_cast<const char*>(e.d.data()), e.d.size() * sizeof(double));
-  b.append(reinterpret_cast<const char*>(e.i.data()), e.i.size() * sizeof(std::int64_t));
+  const std::vector<double> d = e.lazy && e.kind == 'd' ? from_file<double>(name, e) : std::vector<double>{};
+  const std::vector<std::int64_t> i = e.lazy && e.kind == 'i' ? from_file<std::int64_t>(name, e) : std::vector<std::int64_t>{};
+  const auto& dd = e.lazy ? d : e.d;
+  const auto& ii = e.lazy ? i : e.i;
+  b.append(reinterpret_cast<const char*>(dd.data()), dd.size() * sizeof(double));
+  b.append(reinterpret_cast<const char*>(ii.data()), ii.size() * sizeof(std::int64_t));
   return b + e.text;
 }
 
@@ -550,11 +612,12 @@ std::vector<double> CheckpointReader::read_doubles(const std::string& name, std:
   if (e.width != width)
     fail("entry " + name + " has rows of " + std::to_string(e.width) + " values, expected " + std::to_string(width) +
          " (a checkpoint of a scene with other dimensions?)");
-  return e.d;
+  return e.lazy ? from_file<double>(name, e) : e.d;
 }
 
 std::vector<std::int64_t> CheckpointReader::read_integers(const std::string& name) const {
-  return entry(name, 'i').i;
+  const Entry& e = entry(name, 'i');
+  return e.lazy ? from_file<std::int64_t>(name, e) : e.i;
 }
 
 std::string CheckpointReader::read_text(const std::string& name) const { return entry(name, 't').text; }

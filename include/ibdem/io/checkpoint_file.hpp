@@ -51,6 +51,10 @@ class CheckpointReader final : public StateReader {
  public:
   // Reads and verifies the whole file; throws InputError naming it if it
   // is missing, not HDF5, truncated, of another format or fails its checksum.
+  // Large arrays are verified in pieces and read again from the file when
+  // asked for (the file stays open while the reader lives), so a reader
+  // holds only the small entries: every rank of a resumed 1e6-particle run
+  // reads the one file (docs/parallel.md, memory).
   explicit CheckpointReader(std::string path);
   ~CheckpointReader() override;
 
@@ -73,11 +77,16 @@ class CheckpointReader final : public StateReader {
     std::vector<std::int64_t> i;
     std::string text;
     std::size_t width = 1;
-    char kind = 'd';  // d, i or t
+    char kind = 'd';         // d, i or t
+    std::size_t lazy = 0;    // > 0: this many values, left in the file (read on demand)
   };
   const Entry& entry(const std::string& name, char kind) const;
+  // A lazy entry's values from the file (doubles or int64, as its kind).
+  template <typename T>
+  std::vector<T> from_file(const std::string& name, const Entry& e) const;
   std::string path_, format_;
   std::map<std::string, Entry> entries_;
+  std::int64_t file_ = -1;  // the HDF5 file (hid_t), open for the lazy entries
 };
 
 }  // namespace ibdem
