@@ -2,6 +2,8 @@
 // Everything that decides the next step is stored as it is in memory, so a
 // resumed run takes the same neighbor-list rebuilds and sums the forces in
 // the same order: bit-identical with the same thread count.
+#include <malloc.h>
+
 #include <cstring>
 #include <string>
 #include <type_traits>
@@ -238,84 +240,91 @@ void DemSolver<D>::save_gathered(StateWriter& w, CheckpointPieces<D>& pieces,
   save_wall_loads(w, loads);
 }
 
+// Rows `rows` (ascending) of a per-particle entry of n rows, read in pieces
+// of 64k rows: a rank of a resumed run never holds the whole of one.
+template <typename T>
+void read_kept(const StateReader& r, const std::string& name, const std::vector<std::uint32_t>& rows, std::size_t n,
+               std::vector<T>& out) {
+  if (r.rows(name) != n) r.fail(name + " has " + std::to_string(r.rows(name)) + " rows where the checkpoint has " +
+                                std::to_string(n) + " particles");
+  constexpr std::size_t piece = std::size_t{1} << 16;
+  out.clear();
+  out.reserve(rows.size());
+  std::vector<T> got;
+  auto next = rows.begin();
+  for (std::size_t first = 0; first < n && next != rows.end(); first += piece) {
+    const std::size_t last = std::min(n, first + piece);
+    if (*next >= last) continue;
+    r.array_rows(name, first, last - first, got);
+    for (; next != rows.end() && *next < last; ++next) out.push_back(got[*next - first]);
+  }
+}
+
 // A checkpoint onto a fresh neighbor list: the particles (of this rank's
 // slab, on several ranks) and their wall springs, the pair springs as
 // records (from the file's records, or from its list), then a rebuild.
+// Each entry is read in pieces, keeping this rank's rows: no rank holds
+// every particle (docs/parallel.md, memory).
 template <int D>
 void DemSolver<D>::load_rebuilt(const StateReader& r) {
-  Particles<D> all;
-  load_particles(r, all);
-  const std::size_t n_all = all.size();
-  std::vector<PairRecord<D>> records;
-  if (r.has("dem/contacts/records/ids")) {
-    const std::vector<std::int64_t> ids = r.read_integers("dem/contacts/records/ids");
-    std::vector<contact::TangentialHistory<D>> hist;
-    std::vector<Spin<D>> roll;
-    r.array("dem/contacts/records/history", hist, ids.size() / 2);
-    if (rolling_) r.array("dem/contacts/records/rolling", roll, hist.size());
-    for (std::size_t k = 0; k < hist.size(); ++k) {
-      if (ids[2 * k] < 0 || ids[2 * k + 1] < 0 || static_cast<std::size_t>(std::max(ids[2 * k], ids[2 * k + 1])) >= n_all)
-        r.fail("dem/contacts/records/ids holds an id out of range");
-      records.push_back({ids[2 * k], ids[2 * k + 1], hist[k], rolling_ ? roll[k] : spin_zero<D>()});
-    }
-  } else {  // a one-rank checkpoint: its list, in its stored order
-    std::vector<std::uint32_t> offset, partner;
-    r.array("dem/neighbor/offset", offset, n_all + 1);
-    r.array("dem/neighbor/partner", partner);
-    ContactStore<D> pairs;
-    load_store(r, "dem/contacts/pairs/", pairs, partner.size(), rolling_);
-    if (offset.back() != partner.size()) r.fail("dem/neighbor/offset does not match the partner list");
-    for (std::size_t i = 0; i < n_all; ++i)
-      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
-        if (partner[k] >= n_all) r.fail("dem/neighbor/partner holds a particle out of range");
-        if (pairs.hist[k].radius > 0)
-          records.push_back({all.id[i], all.id[partner[k]], pairs.hist[k], rolling_ ? pairs.roll[k] : spin_zero<D>()});
-      }
-  }
-  std::vector<ContactStore<D>> walls(walls_c_.size()), bodies(bodies_c_.size());
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    load_store(r, "dem/contacts/wall_" + std::to_string(k) + "/", walls[k], n_all, rolling_);
-  for (std::size_t b = 0; b < bodies.size(); ++b)
-    load_store(r, "dem/bodies/" + std::to_string(b) + "/", bodies[b], n_all, rolling_);
+  const std::size_t n_all = r.rows("dem/particles/id");
   // The list is built where the run built its last one (the positions at
   // that build, as the slabs were then), so that the next rebuild and the
   // wrapping of periodic positions fall at the same steps as without the
   // stop: the resumed run then differs only in the order of its force sums.
-  std::vector<Vec<D>> xb;
-  r.array("dem/neighbor/build_positions", xb, n_all);
-  std::vector<Vec<D>> now(n_all);
-  for (std::size_t i = 0; i < n_all; ++i) {
-    now[all.id[i]] = all.x[i];
-    all.x[i] = xb[i];
-  }
-  std::vector<Vec<D>> fe;  // the held drag (with gas), in the file's particle order
-  r.array("dem/external_force", fe);
-  if (!fe.empty() && fe.size() != n_all) r.fail("dem/external_force does not match the particle count");
-  std::vector<std::uint32_t> rows(n_all);
-  for (std::uint32_t i = 0; i < n_all; ++i) rows[i] = i;
+  Particles<D> at_build;
+  r.array("dem/neighbor/build_positions", at_build.x, n_all);
+  std::vector<std::uint32_t> rows;
   if (halo_) {
     if (n_all != n_total_)
       r.fail("the checkpoint holds " + std::to_string(n_all) + " particles, this run " + std::to_string(n_total_));
-    rows = halo_->owned_of(all);  // by the build positions: the slabs as at the last rebuild
-    n_own_ = rows.size();
-  } else if (n_all != p_.size()) {
-    r.fail("the checkpoint holds " + std::to_string(n_all) + " particles, this solver " + std::to_string(p_.size()));
+    rows = halo_->owned_of(at_build);  // by the build positions: the slabs as at the last rebuild
+  } else {
+    if (n_all != p_.size())
+      r.fail("the checkpoint holds " + std::to_string(n_all) + " particles, this solver " + std::to_string(p_.size()));
+    rows.resize(n_all);
+    for (std::uint32_t i = 0; i < n_all; ++i) rows[i] = i;
   }
-  all.keep(rows);
-  p_ = std::move(all);
-  if (!fe.empty()) {
+  // What the constructor built from the set it was given is replaced here:
+  // handed back first (a rank's particles, list and springs).
+  p_ = Particles<D>();
+  pairs_ = {};
+  for (auto* stores : {&walls_c_, &bodies_c_})
+    for (auto& c : *stores) c = {};
+  std::vector<std::uint32_t>().swap(nl_.offset);
+  std::vector<std::uint32_t>().swap(nl_.partner);
+  std::vector<std::uint8_t>().swap(nl_.shift);
+  index_of_id_ = {};
+  malloc_trim(0);
+  Particles<D> p;
+  Particles<D>::for_each_field(p, [&](const ParticleField& f, auto& a) {
+    read_kept(r, std::string("dem/particles/") + f.name, rows, n_all, a);
+  });
+  std::vector<char> mine(n_all, 0);  // this rank's particles, by id
+  for (const std::int64_t id : p.id) {
+    if (id < 0 || static_cast<std::size_t>(id) >= n_all) r.fail("dem/particles/id holds an id out of range");
+    mine[id] = 1;
+  }
+  std::vector<Vec<D>> now(n_all);  // where the particles are, by id
+  for (std::size_t q = 0; q < rows.size(); ++q) {
+    now[p.id[q]] = p.x[q];
+    p.x[q] = at_build.x[rows[q]];
+  }
+  at_build = Particles<D>();
+  n_own_ = rows.size();
+  p_ = std::move(p);
+  if (const std::size_t nf = r.rows("dem/external_force"); nf > 0) {  // the held drag (with gas)
+    if (nf != n_all) r.fail("dem/external_force does not match the particle count");
     ext_ = true;
-    f_ext_.resize(rows.size());
-    for (std::size_t q = 0; q < rows.size(); ++q) f_ext_[q] = fe[rows[q]];
+    read_kept(r, "dem/external_force", rows, n_all, f_ext_);
   }
-  for (auto [from, to] : {std::pair{&walls, &walls_c_}, std::pair{&bodies, &bodies_c_}})
-    for (std::size_t k = 0; k < from->size(); ++k) {
-      ContactStore<D>& c = (*to)[k];
-      c.assign(rows.size(), rolling_);
-      for (std::size_t q = 0; q < rows.size(); ++q) {
-        c.hist[q] = (*from)[k].hist[rows[q]];
-        if (rolling_) c.roll[q] = (*from)[k].roll[rows[q]];
-      }
+  for (auto [stores, at] : {std::pair{&walls_c_, std::string("dem/contacts/wall_")}, std::pair{&bodies_c_, std::string("dem/bodies/")}})
+    for (std::size_t k = 0; k < stores->size(); ++k) {
+      ContactStore<D>& c = (*stores)[k];
+      const std::string g = at + std::to_string(k) + "/";
+      read_kept(r, g + "history", rows, n_all, c.hist);
+      c.roll.clear();
+      if (rolling_) read_kept(r, g + "rolling", rows, n_all, c.roll);
     }
   steps_ = static_cast<std::uint64_t>(r.integer("dem/steps"));
   if (r.has("dem/walls/force")) {
@@ -328,8 +337,50 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
   nl_.offset.clear();
   nl_.partner.clear();
   nl_.restore({}, static_cast<int>(r.integer("dem/neighbor/builds")));
-  pending_ = std::move(records);
-  rebuild();  // ghosts, a fresh list, the springs by id; the forces are the file's
+  rebuild();  // ghosts, a fresh list; the forces are the file's
+  // The pair springs that touch this rank's particles (a pair across a cut
+  // is listed, and needs its spring, on both sides), into the fresh list a
+  // piece at a time (matched by id: in any order).
+  std::vector<PairRecord<D>> records;
+  auto keep = [&](std::int64_t a, std::int64_t b, const contact::TangentialHistory<D>& h, const Spin<D>& roll) {
+    if (a < 0 || b < 0 || static_cast<std::size_t>(std::max(a, b)) >= n_all) return false;
+    if (mine[a] || mine[b]) records.push_back({a, b, h, roll});
+    return true;
+  };
+  if (r.has("dem/contacts/records/ids")) {
+    const std::string at = "dem/contacts/records/";
+    const std::size_t n_rec = r.rows(at + "ids");
+    constexpr std::size_t piece = std::size_t{1} << 16;
+    std::vector<contact::TangentialHistory<D>> hist;
+    std::vector<Spin<D>> roll;
+    for (std::size_t first = 0; first < n_rec; first += piece) {
+      const std::size_t n = std::min(piece, n_rec - first);
+      const std::vector<std::int64_t> ids = r.read_integer_rows(at + "ids", 2, first, n);
+      r.array_rows(at + "history", first, n, hist);
+      if (rolling_) r.array_rows(at + "rolling", first, n, roll);
+      for (std::size_t k = 0; k < n; ++k)
+        if (!keep(ids[2 * k], ids[2 * k + 1], hist[k], rolling_ ? roll[k] : spin_zero<D>()))
+          r.fail(at + "ids holds an id out of range");
+      apply_records(records);
+      records.clear();
+    }
+  } else {  // a one-rank checkpoint: its list, in its stored order
+    const std::vector<std::int64_t> ids = r.read_integers("dem/particles/id");
+    std::vector<std::uint32_t> offset, partner;
+    r.array("dem/neighbor/offset", offset, n_all + 1);
+    r.array("dem/neighbor/partner", partner);
+    ContactStore<D> pairs;
+    load_store(r, "dem/contacts/pairs/", pairs, partner.size(), rolling_);
+    if (offset.back() != partner.size()) r.fail("dem/neighbor/offset does not match the partner list");
+    for (std::size_t i = 0; i < n_all; ++i)
+      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+        if (partner[k] >= n_all) r.fail("dem/neighbor/partner holds a particle out of range");
+        if (pairs.hist[k].radius > 0 &&
+            !keep(ids[i], ids[partner[k]], pairs.hist[k], rolling_ ? pairs.roll[k] : spin_zero<D>()))
+          r.fail("dem/particles/id holds an id out of range");
+      }
+    apply_records(records);
+  }
   for (std::size_t i = 0; i < owned(); ++i) p_.x[i] = now[p_.id[i]];  // back to where the particles are
   if (halo_) halo_->update_ghosts(p_, n_own_);
 }

@@ -622,4 +622,58 @@ std::vector<std::int64_t> CheckpointReader::read_integers(const std::string& nam
 
 std::string CheckpointReader::read_text(const std::string& name) const { return entry(name, 't').text; }
 
+std::size_t CheckpointReader::rows(const std::string& name) const {
+  const auto it = entries_.find(name);
+  if (it == entries_.end()) fail("no entry " + name + " (a checkpoint of another kind of scene?)");
+  const Entry& e = it->second;
+  const std::size_t values = e.lazy ? e.lazy : e.kind == 'd' ? e.d.size() : e.i.size();
+  return values / std::max<std::size_t>(e.width, 1);
+}
+
+template <typename T>
+std::vector<T> CheckpointReader::rows_of(const std::string& name, char kind, std::size_t width, std::size_t first,
+                                         std::size_t n) const {
+  const Entry& e = entry(name, kind);
+  if (e.width != width)
+    fail("entry " + name + " has rows of " + std::to_string(e.width) + " values, expected " + std::to_string(width));
+  if (first + n > rows(name))
+    fail("entry " + name + " has " + std::to_string(rows(name)) + " rows, fewer than " + std::to_string(first + n));
+  std::vector<T> v(n * width);
+  if (!e.lazy) {
+    const std::vector<T>& all = [&]() -> const std::vector<T>& {
+      if constexpr (std::is_same_v<T, double>) return e.d;
+      else return e.i;
+    }();
+    std::copy(all.begin() + first * width, all.begin() + (first + n) * width, v.begin());
+    return v;
+  }
+  if (n == 0) return v;
+  const hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  bool ok = ds >= 0;
+  if (ok) {
+    const hid_t space = H5Dget_space(ds);
+    const int nd = H5Sget_simple_extent_ndims(space);
+    const hsize_t start[2] = {first, 0}, count[2] = {n, width}, values = n * width;
+    const hid_t mem = H5Screate_simple(1, &values, nullptr);
+    ok = nd >= 1 && nd <= 2 && H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr) >= 0 &&
+         H5Dread(ds, std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, mem, space, H5P_DEFAULT,
+                 v.data()) >= 0;
+    H5Sclose(mem);
+    H5Sclose(space);
+    H5Dclose(ds);
+  }
+  if (!ok) fail("entry " + name + " could not be read again (the file changed or was removed while resuming)");
+  return v;
+}
+
+std::vector<double> CheckpointReader::read_double_rows(const std::string& name, std::size_t width, std::size_t first,
+                                                       std::size_t n) const {
+  return rows_of<double>(name, 'd', width, first, n);
+}
+
+std::vector<std::int64_t> CheckpointReader::read_integer_rows(const std::string& name, std::size_t width,
+                                                              std::size_t first, std::size_t n) const {
+  return rows_of<std::int64_t>(name, 'i', width, first, n);
+}
+
 }  // namespace ibdem

@@ -291,6 +291,17 @@ TEST_CASE("an entry written in pieces reads as the same entry written whole", "[
     CHECK(pieces.bytes(name) == whole.bytes(name));
   }
   CHECK(pieces.read_doubles("rows", width) == v);
+  // Read back in pieces (a resumed run of many ranks): rows of the large
+  // entries (left in the file, read on demand) and of a small one (held).
+  CHECK(pieces.rows("rows") == rows);
+  CHECK(pieces.rows("ids") == rows);
+  CHECK(pieces.rows("empty") == 0);
+  CHECK(pieces.read_double_rows("rows", width, 49'990, 11) ==
+        std::vector<double>(v.begin() + 49'990 * width, v.begin() + 50'001 * width));
+  CHECK(pieces.read_integer_rows("ids", 2, 7, 3) == std::vector<std::int64_t>(ids.begin() + 14, ids.begin() + 20));
+  CHECK(whole.read_double_rows("rows", width, 0, 2) == std::vector<double>(v.begin(), v.begin() + 2 * width));
+  CHECK_THROWS_AS(pieces.read_double_rows("rows", width, 49'995, 7), ibdem::InputError);  // past the end
+  CHECK_THROWS_AS(pieces.read_double_rows("rows", 3, 0, 1), ibdem::InputError);           // another width
 
   ibdem::CheckpointWriter w(d + "/bad.h5");
   w.begin_rows("a", 'd', 3, 1);

@@ -62,6 +62,11 @@ class CheckpointReader final : public StateReader {
   std::vector<std::int64_t> read_integers(const std::string& name) const override;
   std::string read_text(const std::string& name) const override;
   bool has(const std::string& name) const override;
+  std::size_t rows(const std::string& name) const override;
+  std::vector<double> read_double_rows(const std::string& name, std::size_t width, std::size_t first,
+                                       std::size_t n) const override;
+  std::vector<std::int64_t> read_integer_rows(const std::string& name, std::size_t width, std::size_t first,
+                                              std::size_t n) const override;
   [[noreturn]] void fail(const std::string& what) const override;
   const std::string& path() const { return path_; }
   // The file's format version ("ibdem checkpoint 3").
@@ -84,6 +89,8 @@ class CheckpointReader final : public StateReader {
   // A lazy entry's values from the file (doubles or int64, as its kind).
   template <typename T>
   std::vector<T> from_file(const std::string& name, const Entry& e) const;
+  template <typename T>
+  std::vector<T> rows_of(const std::string& name, char kind, std::size_t width, std::size_t first, std::size_t n) const;
   std::string path_, format_;
   std::map<std::string, Entry> entries_;
   std::int64_t file_ = -1;  // the HDF5 file (hid_t), open for the lazy entries

@@ -80,6 +80,33 @@ class StateReader {
   // Throws InputError: "<file>: <what>".
   [[noreturn]] virtual void fail(const std::string& what) const = 0;
 
+  // Pieces of an array: its rows (of the width it was written with), and
+  // rows first .. first + n - 1 of them, without reading the rest (a
+  // resumed run of many ranks reads a large checkpoint's entries in pieces,
+  // each rank keeping its own). Throws InputError naming the file and the
+  // entry if it is missing, of another width or shorter.
+  virtual std::size_t rows(const std::string& name) const = 0;
+  virtual std::vector<double> read_double_rows(const std::string& name, std::size_t width, std::size_t first,
+                                               std::size_t n) const = 0;
+  virtual std::vector<std::int64_t> read_integer_rows(const std::string& name, std::size_t width, std::size_t first,
+                                                      std::size_t n) const = 0;
+  // As array(), rows first .. first + n - 1 only.
+  template <typename T>
+  void array_rows(const std::string& name, std::size_t first, std::size_t n, std::vector<T>& out) const {
+    if constexpr (std::is_integral_v<T>) {
+      const auto v = read_integer_rows(name, 1, first, n);
+      out.assign(v.begin(), v.end());
+    } else if constexpr (std::is_same_v<T, double>) {
+      out = read_double_rows(name, 1, first, n);
+    } else {
+      constexpr std::size_t w = sizeof(T) / sizeof(double);
+      const auto flat = read_double_rows(name, w, first, n);
+      out.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < w; ++k) reinterpret_cast<double*>(&out[i])[k] = flat[i * w + k];
+    }
+  }
+
   double scalar(const std::string& name) const { return one(read_doubles(name, 1), name); }
   std::int64_t integer(const std::string& name) const { return one(read_integers(name), name); }
 
