@@ -7,18 +7,39 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ibdem::test {
 
 // <tmp>/ibdem_<suite>_<pid>/<name>, emptied; its parent exists, it does not.
+// The folders a suite's earlier runs left (kept for a look after a failure)
+// go once the next run of the suite starts: those of processes no longer
+// alive (each run of the suite wrote up to ~1 GB of frames and checkpoints).
 inline std::string fresh_dir(const std::string& suite, const std::string& name) {
-  const std::filesystem::path d =
-      std::filesystem::temp_directory_path() / ("ibdem_" + suite + "_" + std::to_string(getpid())) / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d.parent_path());
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path(), mine = tmp / ("ibdem_" + suite + "_" + std::to_string(getpid()));
+  static std::set<std::string> swept;  // once per suite and process
+  if (swept.insert(suite).second) {
+    std::error_code ec;
+    const std::string prefix = "ibdem_" + suite + "_";
+    std::vector<fs::path> gone;
+    for (const auto& e : fs::directory_iterator(tmp, ec)) {
+      const std::string leaf = e.path().filename().string();
+      if (leaf.rfind(prefix, 0) != 0 || leaf.size() == prefix.size() ||
+          leaf.find_first_not_of("0123456789", prefix.size()) != std::string::npos)
+        continue;
+      const long pid = std::strtol(leaf.c_str() + prefix.size(), nullptr, 10);
+      if (pid != getpid() && !fs::exists("/proc/" + std::to_string(pid))) gone.push_back(e.path());
+    }
+    for (const auto& g : gone) fs::remove_all(g, ec);
+  }
+  const fs::path d = mine / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
   return d.string();
 }
 

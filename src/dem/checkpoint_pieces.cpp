@@ -43,7 +43,7 @@ void CheckpointPieces<D>::rows_of(std::int64_t first, std::int64_t last, std::ve
   for (int k = 0; k < n; ++k) ids[k] = id[lo[k]];
   std::vector<double> rows;
   rows.reserve(static_cast<std::size_t>(n) * width);
-  dem_.append_checkpoint_rows(&*lo, static_cast<std::size_t>(n), rows);
+  dem_.append_checkpoint_rows(by_id_.data() + (lo - by_id_.begin()), static_cast<std::size_t>(n), rows);
   std::vector<int> counts(rank_ == 0 ? ranks_ : 0), starts, row_counts, row_starts;
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
   std::vector<std::int64_t> all_ids;
