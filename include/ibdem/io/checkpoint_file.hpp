@@ -57,6 +57,8 @@ class CheckpointReader final : public StateReader {
   // reads the one file (docs/parallel.md, memory).
   explicit CheckpointReader(std::string path);
   ~CheckpointReader() override;
+  CheckpointReader(const CheckpointReader&) = delete;  // it owns its open file
+  CheckpointReader& operator=(const CheckpointReader&) = delete;
 
   std::vector<double> read_doubles(const std::string& name, std::size_t width) const override;
   std::vector<std::int64_t> read_integers(const std::string& name) const override;
