@@ -89,8 +89,6 @@ void DemSolver<D>::rebuild() {
   pairs_.assign(nl_.pair_count(), rolling_);
   if (!old_offset.empty()) transfer_history(old_offset, old_partner, old, old_id);
   apply_records(arrived);
-  apply_records(pending_);
-  pending_.clear();
   find_body_candidates();
   split_work();
   tm_.neighbor += seconds_since(t0);

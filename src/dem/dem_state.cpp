@@ -217,21 +217,21 @@ void DemSolver<D>::save_gathered(StateWriter& w, CheckpointPieces<D>& pieces,
   for (const Column& c : cols) w.begin_rows(c.name, c.kind, c.rows, c.width);
   const std::size_t span = std::max<std::size_t>(1, piece_bytes / (width * sizeof(double)));
   std::vector<double> rows, col;
+  std::vector<std::int64_t> ints;
   for (std::size_t first = 0; first < n; first += span) {
     const std::size_t last = std::min(n, first + span);
     pieces.rows(static_cast<std::int64_t>(first), static_cast<std::int64_t>(last), rows);
     for (const Column& c : cols) {
       if (c.rows == 0) continue;
-      col.resize((last - first) * c.width);  // 8-byte values: doubles, or int64 in their bits
-      for (std::size_t i = 0; i < last - first; ++i)
-        std::memcpy(col.data() + i * c.width, rows.data() + i * width + c.at, c.width * sizeof(double));
-      if (c.kind == 'i') {
-        std::vector<std::int64_t> ints(col.size());
-        std::memcpy(ints.data(), col.data(), col.size() * sizeof(double));
-        w.put_rows(c.name, ints.data(), last - first);
-      } else {
-        w.put_rows(c.name, col.data(), last - first);
-      }
+      // The column's 8-byte values: doubles, or int64 in their bits.
+      auto take = [&](auto& out) {
+        out.resize((last - first) * c.width);
+        for (std::size_t i = 0; i < last - first; ++i)
+          std::memcpy(out.data() + i * c.width, rows.data() + i * width + c.at, c.width * sizeof(double));
+        w.put_rows(c.name, out.data(), last - first);
+      };
+      if (c.kind == 'i') take(ints);
+      else take(col);
     }
   }
   for (const Column& c : cols) w.end_rows(c.name);
@@ -334,8 +334,6 @@ void DemSolver<D>::load_rebuilt(const StateReader& r) {
     const bool first = !halo_ || halo_->rank() == 0;  // summed over the ranks: rank 0 carries them on
     for (std::size_t k = 0; k < walls_.size(); ++k) wall_loads_[k] = first ? WallLoad<Vec<D>>{wf[k], wi[k]} : WallLoad<Vec<D>>{};
   }
-  nl_.offset.clear();
-  nl_.partner.clear();
   nl_.restore({}, static_cast<int>(r.integer("dem/neighbor/builds")));
   rebuild();  // ghosts, a fresh list; the forces are the file's
   // The pair springs that touch this rank's particles (a pair across a cut

@@ -33,13 +33,20 @@ struct Hash {
   void add(std::uint64_t x) { add(&x, sizeof x); }
 };
 
-std::uint64_t entry_hash(const std::string& name, char kind, std::size_t rows, std::size_t width, const void* data,
-                         std::size_t bytes) {
+// An entry's hash before its values: its name, kind, size and width (an
+// array written or verified in pieces adds its values as they come).
+Hash entry_hash_begun(const std::string& name, char kind, std::size_t rows, std::size_t width) {
   Hash h;
   h.add(name);
   h.add(static_cast<std::uint64_t>(kind));
   h.add(static_cast<std::uint64_t>(rows));
   h.add(static_cast<std::uint64_t>(width));
+  return h;
+}
+
+std::uint64_t entry_hash(const std::string& name, char kind, std::size_t rows, std::size_t width, const void* data,
+                         std::size_t bytes) {
+  Hash h = entry_hash_begun(name, kind, rows, width);
   h.add(data, bytes);
   return h.h;
 }
@@ -48,6 +55,30 @@ std::string hex(std::uint64_t x) {
   char b[17];
   std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(x));
   return b;
+}
+
+// Rows first .. first + n - 1 of a dataset (along its first axis, whole
+// along the others) into out, which has room for `room` values; false if
+// HDF5 fails or they would not fit.
+bool read_rows_of(hid_t ds, hid_t type, hsize_t first, hsize_t n, void* out, hsize_t room) {
+  const hid_t space = H5Dget_space(ds);
+  const int nd = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(std::max(nd, 1), 1), start(dims.size(), 0);
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  start[0] = first;
+  dims[0] = n;
+  hsize_t values = 1;
+  for (hsize_t d : dims) values *= d;
+  if (nd < 1 || values > room) {
+    H5Sclose(space);
+    return false;
+  }
+  const hid_t mem = H5Screate_simple(1, &values, nullptr);
+  const bool ok = H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, dims.data(), nullptr) >= 0 &&
+                  H5Dread(ds, type, mem, space, H5P_DEFAULT, out) >= 0;
+  H5Sclose(mem);
+  H5Sclose(space);
+  return ok;
 }
 
 // HDF5 prints its own error stack on every failed call unless told not to.
@@ -280,11 +311,7 @@ void CheckpointWriter::begin_rows(const std::string& name, char kind, std::size_
   st.type = kind == 'd' ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
   st.rows = rows;
   st.width = width;
-  // As entry_hash: the name, the kind, the count of values, the width, then the values.
-  st.hash.add(name);
-  st.hash.add(static_cast<std::uint64_t>(kind));
-  st.hash.add(static_cast<std::uint64_t>(rows * width));
-  st.hash.add(static_cast<std::uint64_t>(width));
+  st.hash = entry_hash_begun(name, kind, rows * width, width);  // as entry_hash, the values to come
   const std::vector<hsize_t> dims = width > 1 ? std::vector<hsize_t>{rows, width} : std::vector<hsize_t>{rows};
   const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
   const hid_t dcpl = File::creation(dims, rows * width);
@@ -442,26 +469,23 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     } else if (points == count && count > kKeptValues && hash) {
       // Large: hashed in pieces of whole rows (the first axis), not kept.
       const hid_t space = H5Dget_space(ds);
-      const int nd = H5Sget_simple_extent_ndims(space);
-      std::vector<hsize_t> dims(std::max(nd, 1), 1), start(dims.size(), 0), take;
-      H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-      const std::size_t per_row = count / std::max<hsize_t>(dims[0], 1);
-      const hsize_t rows_per = std::max<std::size_t>(1, kKeptValues / std::max<std::size_t>(per_row, 1));
-      std::vector<char> piece;
-      ok = true;
-      for (hsize_t r0 = 0; ok && r0 < dims[0]; r0 += rows_per) {
-        take = dims;
-        take[0] = std::min(rows_per, dims[0] - r0);
-        start[0] = r0;
-        const hsize_t n = take[0] * per_row;
-        piece.resize(n * 8);
-        const hid_t mem = H5Screate_simple(1, &n, nullptr);
-        ok = H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, take.data(), nullptr) >= 0 &&
-             H5Dread(ds, num, mem, space, H5P_DEFAULT, piece.data()) >= 0;
-        H5Sclose(mem);
-        if (ok) hash->add(piece.data(), piece.size());
+      hsize_t rows = 0;
+      if (H5Sget_simple_extent_ndims(space) >= 1) {
+        std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
+        H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+        rows = dims[0];
       }
       H5Sclose(space);
+      const std::size_t per_row = count / std::max<hsize_t>(rows, 1);
+      const hsize_t rows_per = std::max<std::size_t>(1, kKeptValues / std::max<std::size_t>(per_row, 1));
+      std::vector<char> piece;
+      ok = rows > 0;
+      for (hsize_t r0 = 0; ok && r0 < rows; r0 += rows_per) {
+        const hsize_t n = std::min(rows_per, rows - r0);
+        piece.resize(n * per_row * 8);
+        ok = read_rows_of(ds, num, r0, n, piece.data(), n * per_row);
+        if (ok) hash->add(piece.data(), piece.size());
+      }
       bytes.clear();
     } else if (points == count) {
       bytes.assign(count * 8, 0);
@@ -506,12 +530,7 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
     e.kind = kind;
     std::vector<char> b;
     bool read = false;
-    // The entry's hash, begun as entry_hash begins it, for a large dataset read in pieces.
-    Hash piece_hash;
-    piece_hash.add(name);
-    piece_hash.add(static_cast<std::uint64_t>(kind));
-    piece_hash.add(static_cast<std::uint64_t>(count));
-    piece_hash.add(static_cast<std::uint64_t>(width));
+    Hash piece_hash = entry_hash_begun(name, kind, count, width);  // a large dataset's, read in pieces
     const bool large = v3 && where == 'D' && (kind == 'd' || kind == 'i') && count > kKeptValues;
     if (v3) {
       read = (kind == 'd' || kind == 'i' || kind == 't') && load3(name, kind, where, count, b, large ? &piece_hash : nullptr);
@@ -649,19 +668,9 @@ std::vector<T> CheckpointReader::rows_of(const std::string& name, char kind, std
   }
   if (n == 0) return v;
   const hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
-  bool ok = ds >= 0;
-  if (ok) {
-    const hid_t space = H5Dget_space(ds);
-    const int nd = H5Sget_simple_extent_ndims(space);
-    const hsize_t start[2] = {first, 0}, count[2] = {n, width}, values = n * width;
-    const hid_t mem = H5Screate_simple(1, &values, nullptr);
-    ok = nd >= 1 && nd <= 2 && H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr) >= 0 &&
-         H5Dread(ds, std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, mem, space, H5P_DEFAULT,
-                 v.data()) >= 0;
-    H5Sclose(mem);
-    H5Sclose(space);
-    H5Dclose(ds);
-  }
+  const bool ok = ds >= 0 && read_rows_of(ds, std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, first,
+                                          n, v.data(), v.size());
+  if (ds >= 0) H5Dclose(ds);
   if (!ok) fail("entry " + name + " could not be read again (the file changed or was removed while resuming)");
   return v;
 }

@@ -85,9 +85,9 @@ void FrameSeries::write_particles(double t, const Particles<D>& p, const Particl
   vtkNew<vtkTypeInt64Array> id;
   id->SetName("id");
   // The particles' own arrays where VTK's layout is theirs (the writer only
-  // reads them; save = 1: VTK never frees them): a frame of 1e6 particles
-  // copies 1e6 x 64 bytes less (docs/parallel.md, memory). 2-D positions
-  // and velocities gain a zero z: copied.
+  // reads them; save = 1: VTK never frees them): a 3-D frame copies 88
+  // bytes per particle less (docs/parallel.md, memory). 2-D positions,
+  // velocities and spins gain a zero z: copied.
   static_assert(sizeof(vtkTypeInt64) == sizeof(std::int64_t) && sizeof(int) == sizeof(std::int32_t));
   mat->SetArray(const_cast<int*>(p.material.data()), n, 1);
   band->SetArray(const_cast<int*>(p.band.data()), n, 1);

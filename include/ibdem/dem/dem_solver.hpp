@@ -199,7 +199,6 @@ class DemSolver {
   // count and to write: within the rank always, across a cut (listed on
   // both ranks) where the smaller id is.
   bool pair_is_mine(std::uint32_t i, std::uint32_t j) const { return j < owned() || p_.id[i] < p_.id[j]; }
-  std::vector<PairRecord<D>> pending_;  // pair springs read from a checkpoint, for the next rebuild
   // A checkpoint read onto a fresh neighbor list: written on several ranks,
   // or read on several (load_state).
   void load_rebuilt(const StateReader& r);
