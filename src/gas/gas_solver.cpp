@@ -396,7 +396,10 @@ void GasSolver<D>::update_drive() {
     per_gradient += w * d * dt * ef;
     open += w;
   }
-  const double target = rho0_ * s_.drive_velocity * open;
+  // [gas.drive] ramp_time: U rises linearly from 0, as a mass inflow's ramp does.
+  const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;  // the end of the step being computed
+  const double ramp = s_.drive_ramp_time > 0 ? std::min(1.0, t / s_.drive_ramp_time) : 1.0;
+  const double target = rho0_ * s_.drive_velocity * ramp * open;
   drive_dpdx_ = open > 0 ? (free_flux - target) / per_gradient : 0.0;
 }
 

@@ -481,6 +481,7 @@ class Loader {
         rd.fail("axis", std::string("the gas enters and leaves through [gas.boundaries] faces of axis ") +
                             kAxis[gs.drive_axis] + ": the flow is given there; drive a periodic gas axis or remove [gas.drive]");
       gs.drive_velocity = rd.number("superficial_velocity");
+      gs.drive_ramp_time = rd.number("ramp_time");
       gout.insert_or_assign("drive", std::move(od));
     }
     s.gas = g;

@@ -211,6 +211,7 @@ std::vector<TableSpec> build() {
       {"axis", T::String, "-", "", any, {"x", "y", "z"}, "periodic axis of the flow"},
       {"superficial_velocity", T::Number, "m/s", "", any, {},
        "superficial velocity at the initial density, over the gas side of the section (outside immersed bodies)"},
+      {"ramp_time", T::Number, "s", "0.0", non_negative, {}, "the held velocity rises linearly from 0 over this time (0: held from the first step)"},
   }});
 
   s.push_back({"bodies[]", "A large solid object (LSO) of the immersed boundary method.", {

@@ -120,15 +120,25 @@ TEST_CASE("transient Couette flow converges at second order", "[gas][verificatio
 // gradient dp/dx = -12 mu U / H^2; the drive must find it (1 %: the
 // O(h^2) wall error at ny = 32 is 0.1 %, the rest is the approach to
 // steady state) and hold the mean flux at rho_0 U.
-TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][verification]") {
+// The channel at ny = 32 driven along x at U, its step 0.2 h^2 / nu.
+struct DrivenChannel {
+  test::GasBox<2> b;
+  double rho, nu;
+};
+DrivenChannel driven_channel(double U) {
   const int ny = 32;
-  auto b = channel(ny, kSolvers[1]);
-  const double U = 0.02, h = H / ny;
-  b.s.drive_axis = 0;
-  b.s.drive_velocity = U;
-  auto g0 = b.make();
-  const double rho = g0.initial_density(), nu = mu / rho;
-  b.s.dt = 0.2 * h * h / nu;
+  DrivenChannel c{channel(ny, kSolvers[1]), 0, 0};
+  c.b.s.drive_axis = 0;
+  c.b.s.drive_velocity = U;
+  c.rho = c.b.make().initial_density();
+  c.nu = mu / c.rho;
+  c.b.s.dt = 0.2 * (H / ny) * (H / ny) / c.nu;
+  return c;
+}
+
+TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][verification]") {
+  const double U = 0.02;
+  auto [b, rho, nu] = driven_channel(U);
   auto g = b.make();
   const int steps = static_cast<int>(12 * H * H / (M_PI * M_PI * nu) / b.s.dt) + 1;
   for (int k = 0; k < steps; ++k) g.step({&g.void_fraction()});
@@ -141,6 +151,37 @@ TEST_CASE("the drive holds a periodic channel at its mass flow rate", "[gas][ver
               mean, rho * U);
   CHECK(g.drive_gradient() == Approx(expected).epsilon(0.01));
   CHECK(mean == Approx(rho * U).epsilon(1e-6));
+}
+
+// [gas.drive] ramp_time: the held mean flux rises linearly from 0 over
+// the ramp and stays at rho_0 U after it. Each step's drive gradient is
+// solved for that step's target, so the mean after step n is rho_0 U
+// min(1, n dt / T) up to round-off (1e-9 relative: the sums over 32 x 4
+// faces of a flux ~1e-2); the gradient during the ramp pushes at least
+// the gas's acceleration, rho dU/dt (plus the walls' shear).
+TEST_CASE("a drive's ramp raises the held mass flow linearly, then holds it", "[gas][verification]") {
+  const double U = 0.02;
+  auto [b, rho, nu] = driven_channel(U);
+  const int ramp_steps = 40;
+  b.s.drive_ramp_time = ramp_steps * b.s.dt;
+  auto g = b.make();
+  auto mean_flux = [&] {
+    double m = 0;
+    for (std::size_t c : g.interior_cells()) m += g.mass_flux(0)[c];
+    return m / static_cast<double>(g.grid().cells);
+  };
+  double worst = 0, ramp_gradient = 0;
+  for (int n = 1; n <= 2 * ramp_steps; ++n) {
+    g.step({&g.void_fraction()});
+    const double target = rho * U * std::min(1.0, static_cast<double>(n) / ramp_steps);
+    worst = std::max(worst, std::abs(mean_flux() - target) / (rho * U));
+    if (n == ramp_steps / 2) ramp_gradient = g.drive_gradient();
+  }
+  std::printf("drive ramp: largest |mean flux - rho U n dt / T| %.3e of rho U; dp/dx mid-ramp %.4f Pa/m, "
+              "after %.4f Pa/m\n", worst, ramp_gradient, g.drive_gradient());
+  CHECK(worst < 1e-9);
+  // Mid-ramp the drive pushes at least the acceleration of the whole gas.
+  CHECK(-ramp_gradient >= rho * U / b.s.drive_ramp_time);
 }
 
 // The implicit viscous predictor removes the explicit limit: plane Couette

@@ -56,6 +56,7 @@ struct GasSettings {
   // [gas.drive]: the mean superficial mass flux along a periodic axis held at rho_0 U (-1: none).
   int drive_axis = -1;
   double drive_velocity = 0;
+  double drive_ramp_time = 0;  // > 0: the held velocity rises linearly from 0 over this time
   int threads = 1;
   // [gas] coupling_at_bodies = "fluid" (issue 21): with bodies and particles,
   // u_f is Eq. 16's interstitial velocity (eps_e u - alpha U) / (eps_e - alpha),
