@@ -111,6 +111,9 @@ add_test(NAME tools_segregation_analysis
                  $<TARGET_FILE:ibdem> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(tools_segregation_analysis PROPERTIES LABELS default TIMEOUT 300)
+add_test(NAME tools_tilt_analysis
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/tilt_analysis_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_tilt_analysis PROPERTIES LABELS default TIMEOUT 120)
 # docs/checkpoints.md's h5py example on a fresh checkpoint: with Debian's
 # python3-h5py (install-deps.sh), which another Python on PATH may lack.
 find_program(IBDEM_H5PY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
