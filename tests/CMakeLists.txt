@@ -59,6 +59,7 @@ ibdem_test(verification_bed_on_plate SOURCES verification/bed_on_plate.cpp LIBS 
 add_dependencies(verification_bed_on_plate ibdem)
 ibdem_test(verification_settling_sphere SOURCES verification/settling_sphere.cpp LIBS ibdem_app TIMEOUT 900)
 ibdem_test(verification_packed_bed SOURCES verification/packed_bed.cpp LIBS ibdem_app TIMEOUT 900)
+ibdem_test(verification_settle_damping SOURCES verification/settle_damping.cpp LIBS ibdem_app TIMEOUT 300)
 ibdem_test(validation_fluidization SOURCES validation/fluidization.cpp LABEL validation TIMEOUT 7200 LIBS ibdem_io)
 add_dependencies(validation_fluidization ibdem)
 vtk_module_autoinit(TARGETS validation_fluidization MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

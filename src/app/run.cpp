@@ -417,9 +417,12 @@ void check_dim(const Scene& s, std::ostream& out) {
     const auto& sp = s.species[k];
     out << "species " << k + 1 << "  " << s.materials[sp.material].name << ": ";
     if (sp.file.empty())
+    {
       out << sp.count << " inserted, d = " << sp.diameter_mean << " +- " << sp.diameter_std << " m"
-          << (sp.settle ? ", settled" : "") << "\n";
-    else
+          << (sp.settle ? ", settled" : "");
+      if (sp.settle && s.dem.settle_damping >= 0) out << " (damping " << s.dem.settle_damping << " while settling)";
+      out << "\n";
+    } else
       out << "from " << sp.file << "\n";
   }
   if (!s.species.empty())

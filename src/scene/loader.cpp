@@ -361,6 +361,7 @@ class Loader {
     s.dem.sort_interval = static_cast<int>(r.integer("sort_interval"));
     s.dem.settle_speed = r.number("settle_speed");
     s.dem.settle_max_time = r.number("settle_max_time");
+    if (r.has("settle_damping")) s.dem.settle_damping = r.number("settle_damping");
     s.dem.max_overlap = r.number("max_overlap");
     s.dem.contact_model = contact::find_contact_law(r.string("contact_model"))->model;  // the schema lists the table
     // The linear law needs every pair's stiffness; Hertz-Mindlin takes it from the materials.

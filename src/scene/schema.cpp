@@ -164,6 +164,7 @@ std::vector<TableSpec> build() {
       {"sort_interval", T::Integer, "-", "1", {0, 1.0e9}, {}, "cell-sort particles every N neighbor-list rebuilds (0 = never)"},
       {"settle_speed", T::Number, "m/s", "0.005", positive, {}, "settling ends when the rms particle speed falls below this"},
       {"settle_max_time", T::Number, "s", "0.5", positive, {}, "settling stops (with a warning) after this simulated time"},
+      {"settle_damping", T::Number, "-", "none", {0.0, 1.0, true, false}, {}, "damping beta (Eqs. 34-35) of every contact while settling, e.g. to settle a bed whose contacts are elastic; from t = 0 each contact has its [[contacts]] damping (default: that damping throughout)"},
       {"max_overlap", T::Number, "-", "0.1", {0.0, 1.0, true, false}, {}, "the run stops if an overlap exceeds this fraction of the smaller radius"},
       {"contact_model", T::String, "-", "\"hertz_mindlin\"", any, table_names(contact::contact_laws()),
        "contact law of every particle contact (Eqs. 34-36 for the paper's)", "", {}, table_help(contact::contact_laws())},

@@ -12,6 +12,7 @@ struct DemSettings {
   double skin = 0;               // neighbor-list skin, a fraction of the smallest radius
   int sort_interval = 0;         // cell-sort every N rebuilds (0: never)
   double settle_speed = 0, settle_max_time = 0;
+  double settle_damping = -1;    // >= 0: beta of every contact while settling ([[contacts]]' own after)
   double max_overlap = 0;        // fraction of the smaller radius that stops a run
   contact::ContactModel contact_model;
 };

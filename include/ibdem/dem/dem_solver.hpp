@@ -52,6 +52,9 @@ class DemSolver {
   void compute_forces();
 
   Particles<D>& particles() { return p_; }
+  // The pair properties of every contact (settling may swap them, [dem] settle_damping).
+  const MaterialTable& materials() const { return mat_; }
+  void set_materials(MaterialTable m) { mat_ = std::move(m); }
   const Particles<D>& particles() const { return p_; }
   // Large solid objects the particles touch (the contact law with the
   // body's material and surface velocity, from the body's signed distance).

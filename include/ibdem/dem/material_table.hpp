@@ -38,6 +38,12 @@ class MaterialTable {
   MaterialTable(int n, std::vector<PairProps> props) : n_(n), props_(std::move(props)) {}
   const PairProps& operator()(int a, int b) const { return props_[a * n_ + b]; }
   int count() const { return n_; }
+  // The same table with every pair's damping beta replaced (settling, [dem] settle_damping).
+  MaterialTable with_damping(double beta) const {
+    MaterialTable t = *this;
+    for (auto& p : t.props_) p.damping = beta;
+    return t;
+  }
   bool any_rolling() const {
     for (const auto& p : props_)
       if (p.rolling_friction > 0) return true;
