@@ -19,6 +19,11 @@ struct GasGrid {
   std::array<int, D> n{};         // interior cells per axis
   std::array<double, D> h{};      // cell size per axis, m
   std::array<double, D> lower{};  // domain corner, m
+  // A rank's part of a divided grid (part(), parallel/gas_halo.hpp): the
+  // domain's index of its cell 0 per axis (0 for a whole grid), so that
+  // positions are computed from the domain's indices, the same bits as
+  // on one rank.
+  std::array<int, D> first{};
   std::array<bool, D> periodic{};
   double depth = 1;               // 2-D slab depth, m (1 in 3-D)
 
@@ -65,8 +70,25 @@ struct GasGrid {
     }
     return i;
   }
-  double cell_center(int a, int i) const { return lower[a] + (i + 0.5) * h[a]; }
-  double face_position(int a, int i) const { return lower[a] + i * h[a]; }
+  double cell_center(int a, int i) const { return lower[a] + (first[a] + i + 0.5) * h[a]; }
+  double face_position(int a, int i) const { return lower[a] + (first[a] + i) * h[a]; }
+
+  // Cells first .. first + count - 1 along `axis` of this grid, with their
+  // own kGhost layers: a rank's slab. Sizes, cell size and positions as here.
+  GasGrid part(int axis, int first_cell, int count) const {
+    GasGrid g = *this;
+    g.n[axis] = count;
+    g.first[axis] = first[axis] + first_cell;
+    g.total = 1;
+    g.cells = 1;
+    for (int a = 0; a < D; ++a) {
+      g.m[a] = g.n[a] + 2 * kGhost;
+      g.stride[a] = static_cast<std::ptrdiff_t>(g.total);
+      g.total *= static_cast<std::size_t>(g.m[a]);
+      g.cells *= static_cast<std::size_t>(g.n[a]);
+    }
+    return g;
+  }
 
   // Storage indices of the interior cells, in storage order.
   std::vector<std::size_t> interior() const {
