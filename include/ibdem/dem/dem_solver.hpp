@@ -52,10 +52,10 @@ class DemSolver {
   void compute_forces();
 
   Particles<D>& particles() { return p_; }
+  const Particles<D>& particles() const { return p_; }
   // The pair properties of every contact (settling may swap them, [dem] settle_damping).
   const MaterialTable& materials() const { return mat_; }
   void set_materials(MaterialTable m) { mat_ = std::move(m); }
-  const Particles<D>& particles() const { return p_; }
   // Large solid objects the particles touch (the contact law with the
   // body's material and surface velocity, from the body's signed distance).
   // The bodies' contact_force and contact_torque are set by every force

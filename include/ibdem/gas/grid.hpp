@@ -73,8 +73,10 @@ struct GasGrid {
   double cell_center(int a, int i) const { return lower[a] + (first[a] + i + 0.5) * h[a]; }
   double face_position(int a, int i) const { return lower[a] + (first[a] + i) * h[a]; }
 
-  // Cells first .. first + count - 1 along `axis` of this grid, with their
-  // own kGhost layers: a rank's slab. Sizes, cell size and positions as here.
+  // Cells first_cell .. first_cell + count - 1 along `axis` of this grid,
+  // with their own kGhost layers: a rank's slab. `lower` stays the
+  // domain's corner (a position's cell index is (x - lower) / h - first);
+  // cell size and positions as here.
   GasGrid part(int axis, int first_cell, int count) const {
     GasGrid g = *this;
     g.n[axis] = count;
