@@ -416,8 +416,7 @@ void check_dim(const Scene& s, std::ostream& out) {
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const auto& sp = s.species[k];
     out << "species " << k + 1 << "  " << s.materials[sp.material].name << ": ";
-    if (sp.file.empty())
-    {
+    if (sp.file.empty()) {
       out << sp.count << " inserted, d = " << sp.diameter_mean << " +- " << sp.diameter_std << " m"
           << (sp.settle ? ", settled" : "");
       if (sp.settle && s.dem.settle_damping >= 0) out << " (damping " << s.dem.settle_damping << " while settling)";

@@ -368,8 +368,9 @@ void Simulation<D>::settle(const SettleReport& report) {
   setup_.settled = false;
   for (auto& b : bodies_) b.stop();  // bodies at rest in their t = 0 pose
   // [dem] settle_damping: settle under that beta, run under [[contacts]]'.
-  const MaterialTable run_materials = dem_->materials();
-  if (s_.dem.settle_damping >= 0) dem_->set_materials(run_materials.with_damping(s_.dem.settle_damping));
+  const bool swap = s_.dem.settle_damping >= 0;
+  const MaterialTable run_materials = swap ? dem_->materials() : MaterialTable{};
+  if (swap) dem_->set_materials(run_materials.with_damping(s_.dem.settle_damping));
   while (n < max_steps) {
     check_interrupt("settling", n);
     dem_->step();
@@ -385,7 +386,7 @@ void Simulation<D>::settle(const SettleReport& report) {
       }
     }
   }
-  dem_->set_materials(run_materials);
+  if (swap) dem_->set_materials(run_materials);
   for (auto& v : p.v) v = Vec<D>::zero();
   for (auto& w : p.w) w = spin_zero<D>();
   for (auto& b : bodies_) b.set_time(0);

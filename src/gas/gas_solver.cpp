@@ -153,10 +153,15 @@ double GasSolver<D>::total_mass() const {
 // ---- boundary ghosts -------------------------------------------------------
 
 template <int D>
+double GasSolver<D>::ramp_fraction(double ramp_time) const {
+  if (ramp_time <= 0) return 1.0;
+  const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;  // the end of the step being computed; initialize() sees 0
+  return std::min(1.0, t / ramp_time);
+}
+
+template <int D>
 double GasSolver<D>::boundary_pressure(const GasBoundary& bc) const {
-  if (bc.ramp_time <= 0) return bc.pressure;
-  const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;  // the end of the step being computed
-  return s_.pressure + (bc.pressure - s_.pressure) * std::min(1.0, t / bc.ramp_time);
+  return s_.pressure + (bc.pressure - s_.pressure) * ramp_fraction(bc.ramp_time);
 }
 
 template <int D>
@@ -300,9 +305,7 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
       const GasBoundary& bc = bc_[2 * a + side];
       const int face = side == 0 ? 0 : n;
       const double inward = side == 0 ? 1.0 : -1.0;
-      // At the end of the step being computed; initialize() sees t = 0.
-      const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;
-      const double ramp = bc.ramp_time > 0 ? std::min(1.0, t / bc.ramp_time) : 1.0;
+      const double ramp = ramp_fraction(bc.ramp_time);
       detail::for_each_in_plane(g_, a, face, [&](std::size_t idx) {
         switch (bc.type) {
           case GasFace::Wall:
@@ -397,9 +400,7 @@ void GasSolver<D>::update_drive() {
     open += w;
   }
   // [gas.drive] ramp_time: U rises linearly from 0, as a mass inflow's ramp does.
-  const double t = initialized_ ? (steps_ + 1) * s_.dt : 0.0;  // the end of the step being computed
-  const double ramp = s_.drive_ramp_time > 0 ? std::min(1.0, t / s_.drive_ramp_time) : 1.0;
-  const double target = rho0_ * s_.drive_velocity * ramp * open;
+  const double target = rho0_ * s_.drive_velocity * ramp_fraction(s_.drive_ramp_time) * open;
   drive_dpdx_ = open > 0 ? (free_flux - target) / per_gradient : 0.0;
 }
 

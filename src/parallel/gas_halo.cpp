@@ -49,35 +49,15 @@ GasHalo<D>::GasHalo(const GasGrid<D>& whole, SystemRanks ranks) : whole_(whole),
 template <int D>
 void GasHalo<D>::pack(const GasGrid<D>& g, int axis, const std::vector<double>& f, int from, int count,
                       std::vector<double>& out) {
-  // Storage is first axis fastest: planes normal to `axis` are blocks of
-  // stride[axis] entries, m[axis] of them per step of the slower axes.
-  const std::size_t block = static_cast<std::size_t>(g.stride[axis]);
-  const std::size_t layer = block * static_cast<std::size_t>(g.m[axis]);
-  const std::size_t outer = g.total / layer;
-  out.resize(outer * block * static_cast<std::size_t>(count));
-  double* o = out.data();
-  for (std::size_t s = 0; s < outer; ++s)
-    for (int p = 0; p < count; ++p) {
-      const double* src = f.data() + s * layer + static_cast<std::size_t>(from + p + GasGrid<D>::kGhost) * block;
-      o = std::copy(src, src + block, o);
-    }
+  out.clear();
+  for (int p = from; p < from + count; ++p) for_each_in_plane(g, axis, p, [&](std::size_t k) { out.push_back(f[k]); });
 }
 
 template <int D>
 void GasHalo<D>::unpack(const GasGrid<D>& g, int axis, std::vector<double>& f, int from, int count,
                         const double* in, bool add) {
-  const std::size_t block = static_cast<std::size_t>(g.stride[axis]);
-  const std::size_t layer = block * static_cast<std::size_t>(g.m[axis]);
-  const std::size_t outer = g.total / layer;
-  for (std::size_t s = 0; s < outer; ++s)
-    for (int p = 0; p < count; ++p) {
-      double* dst = f.data() + s * layer + static_cast<std::size_t>(from + p + GasGrid<D>::kGhost) * block;
-      if (add)
-        for (std::size_t q = 0; q < block; ++q) dst[q] += in[q];
-      else
-        std::copy(in, in + block, dst);
-      in += block;
-    }
+  for (int p = from; p < from + count; ++p)
+    for_each_in_plane(g, axis, p, [&](std::size_t k) { f[k] = add ? f[k] + *in++ : *in++; });
 }
 
 template <int D>
@@ -147,8 +127,8 @@ std::vector<double> GasHalo<D>::gather(const std::vector<double>& f, int root) c
   MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
               MPI_DOUBLE, root, ranks_.comm);
   if (rank_ != root) return {};
-  // Rank by rank, its planes in order, each packed slowest axes outermost:
-  // unpack each rank's run of planes into the whole grid at its place.
+  // Rank by rank, its planes in order: each rank's run of planes into the
+  // whole grid at its place.
   std::vector<double> out(whole_.total);
   for (int r = 0; r < shares; ++r) {
     const int from = ranks_.first[r] - (r == 0 ? k : 0);

@@ -183,6 +183,8 @@ class GasSolver {
   // base - f inside where base is given (dp = p* - p^n: base = dp0_).
   void fill_cell_ghosts(std::vector<double>& f, bool pressure_bc, const std::vector<double>* base = nullptr) const;
   // A pressure face's value at the end of the step being computed (its ramp).
+  // min(1, t / ramp_time) at the end of the step being computed (1 without a ramp).
+  double ramp_fraction(double ramp_time) const;
   double boundary_pressure(const GasBoundary& bc) const;
   void fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const;
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;

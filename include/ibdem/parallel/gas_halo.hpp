@@ -60,9 +60,8 @@ class GasHalo {
   int rank_ = 0, below_ = MPI_PROC_NULL, above_ = MPI_PROC_NULL;
   std::size_t plane_ = 0;  // stored entries per plane normal to the axis
 
-  // Planes [from, from + count) along the axis (local indices, -kGhost ..
-  // n + kGhost) of grid g's field f, packed in storage order / added or
-  // copied back.
+  // Planes [from, from + count) along the axis (indices -kGhost .. n +
+  // kGhost) of grid g's field f, packed plane by plane / added or copied back.
   static void pack(const GasGrid<D>& g, int axis, const std::vector<double>& f, int from, int count,
                    std::vector<double>& out);
   static void unpack(const GasGrid<D>& g, int axis, std::vector<double>& f, int from, int count,
