@@ -158,6 +158,8 @@ ibdem_mpi_test(mpi_dem_decomposition mpi/dem_decomposition.cpp ibdem_io)
 ibdem_mpi_test(mpi_coupling_ranks mpi/coupling_ranks.cpp)
 # The gas grid's slabs and their halo exchange, against the whole grid.
 ibdem_mpi_test(mpi_gas_halo mpi/gas_halo.cpp)
+# The gas solver stepping its slab of a divided grid, against the whole grid.
+ibdem_mpi_test(mpi_gas_divided mpi/gas_divided.cpp)
 # The gas's multigrid solve shared out between ranks, against one process.
 ibdem_mpi_test(mpi_struct_system_ranks mpi/struct_system_ranks.cpp)
 # `mpirun -np 2 / 4 ibdem run` against one rank (it calls mpirun itself).

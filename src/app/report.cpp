@@ -67,7 +67,7 @@ void write_report(const std::string& dir, const Scene& s, const Simulation<D>& s
         .integer("unconverged_steps", static_cast<std::int64_t>(gst.unconverged))
         .num("cfl_max", gst.max_cfl)
         .num("mass_initial", rec.gas_mass0)
-        .num("mass_final", gas->total_mass());
+        .num("mass_final", sim.gas_view()->total_mass());  // the whole grid's (gathered when divided)
     if (s.gas->has_drive()) gas_json.num("drive_pressure_gradient", gas->drive_gradient());
     if (const auto* c = sim.coupling()) {  // cells held at the 0.05 floor, at worst in one gas step of this run
       gas_json.integer("void_fraction_floor_cells_max", static_cast<std::int64_t>(c->max_floored_cells()));

@@ -154,7 +154,7 @@ template <int D>
 RunPlan run_plan(const Scene& s, const Simulation<D>& sim, const RunOutputs<D>& out, const std::string& dir, double dt,
                  std::uint64_t step0, std::uint64_t n_steps) {
   const std::uint64_t sub = std::max<std::uint64_t>(1, sim.dem_steps_per_gas_step());
-  const double cells = sim.gas() ? static_cast<double>(sim.gas()->grid().interior().size()) : 0.0;
+  const double cells = sim.gas_view() ? static_cast<double>(sim.gas_view()->grid().interior().size()) : 0.0;
   RunPlan p = plan_steps(s, dt, sub, step0, n_steps, static_cast<double>(sim.particles().size()), cells);
   std::error_code ec;
   const fs::path frames = fs::path(dir) / "frames";
@@ -246,7 +246,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
   rec.limits = stability_limits(s, dt, rec.warnings);
   enforce_hard_limits(s, rec.limits);
   for (auto& w : start_warnings(s, sim)) rec.warnings.push_back(std::move(w));
-  if (const GasSolver<D>* gas = sim.gas()) {
+  if (const GasSolver<D>* gas = sim.gas_view()) {
     rec.gas_mass0 = gas->total_mass();
     rec.gas_closed = std::none_of(gas->boundaries().begin(), gas->boundaries().end(),
                                   [](const GasBoundary& b) { return b.open(); });

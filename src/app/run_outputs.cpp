@@ -22,7 +22,7 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
     : s_(s), sim_(sim), dir_(std::move(dir)), ckpt_path_((fs::path(dir_) / "checkpoint.h5").string()),
       on_frame_(o.on_frame) {
   half_step_ = 0.5 * sim.dem_time_step() * sim.dem_steps_per_gas_step();
-  GasSolver<D>* gas = sim.gas();
+  const GasSolver<D>* gas = sim.gas_view();  // the whole grid (gathered on rank 0 when divided)
   probes_ = make_particle_probes<D>(s, sim.particles().size());
   for (auto& p : make_body_probes<D>(s, sim.bodies(), sim.slab_depth())) probes_.push_back(std::move(p));
   if (gas)
@@ -61,7 +61,7 @@ RunOutputs<D>::RunOutputs(const Scene& s, Simulation<D>& sim, std::string dir, c
 
 template <int D>
 ProbeInput<D> RunOutputs<D>::probe_input() const {
-  ProbeInput<D> in{sim_.particles(), sim_.gas(), &sim_.bodies(), &sim_.frame(), half_step_};
+  ProbeInput<D> in{sim_.particles(), sim_.gas_view(), &sim_.bodies(), &sim_.frame(), half_step_};
   if (sim_.has_particles()) {
     in.walls = &sim_.dem().walls();
     in.wall_loads = &sim_.wall_loads();
@@ -96,7 +96,7 @@ void RunOutputs<D>::write_frame(double t) {
     if (s_.output.coordination_number) extras.coordination = &(z = sim_.coordination_numbers());
     frames_->write_particles(t, sim_.particles(), extras);
   }
-  if (const GasSolver<D>* gas = sim_.gas()) frames_->write_gas(t, *gas, sim_.ibm() ? &sim_.ibm()->cell_alpha() : nullptr);
+  if (const GasSolver<D>* gas = sim_.gas_view()) frames_->write_gas(t, *gas, sim_.cell_alpha_view());
   if (!sim_.bodies().empty()) frames_->write_bodies(t, sim_.bodies());
   if (on_frame_) on_frame_(dir_, frames_->frames() - 1, t);
   next_frame_ += s_.output.interval;

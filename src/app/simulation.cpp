@@ -42,7 +42,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   bodies_ = scene_bodies<D>(s);
   Particles<D> p;
   if (resume) {
-    load_particles(*resume, p);
+    if (!s.species.empty()) load_particles(*resume, p);  // the gas alone has none
   } else {
     p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
   }
@@ -125,7 +125,7 @@ void Simulation<D>::save_state(StateWriter& w) const {
   if (dem_ && ranks_ > 1) save_dem_gathered(w);
   else if (dem_) dem_->save_state(w);
   for (const auto& b : bodies_) b.save_state(w, "bodies/" + b.name() + "/");
-  if (gas_) gas_->save_state(w);
+  if (gas_) gas_view()->save_state(w);  // rank 0 after gather(true) when the grid is divided
 }
 
 template <int D>
@@ -155,30 +155,48 @@ void Simulation<D>::make_gas(const StateReader* resume) {
   const double floor = 0.05;  // the real void fraction's floor (Eq. 20), coupling and gas alike
   gset.void_floor = floor;
   gset.interstitial_at_bodies = dem_ && !bodies_.empty() && gs.coupling_at_bodies == atbodies::Model::Fluid;
-  if (ranks_ > 1) {  // the linear systems shared out along the particles' slabs (the grid stays whole)
+  if (ranks_ > 1) {  // the linear systems shared out along the slabs
     const int a = split_.axis;
     gset.linear_ranks = {solver_comm(), a, cells_of_slabs(split_, grid.lower[a], grid.h[a], grid.n[a])};
   }
   std::array<GasBoundary, 2 * D> bc{};
   std::copy_n(gs.boundaries.begin(), 2 * D, bc.begin());
-  gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
+  // On several ranks the grid is divided into the same slabs as the
+  // particles (or, the gas alone, slabs of equal cell counts).
+  const bool divide = ranks_ > 1;
+  if (divide) {
+    gas_halo_ = std::make_shared<GasHalo<D>>(grid, gset.linear_ranks);
+    gas_ = std::make_unique<GasSolver<D>>(gas_halo_, gset, bc, !bodies_.empty());
+    if (mpi_rank() == 0)
+      gas_out_ = std::make_unique<GasSolver<D>>(GasSolver<D>::output_mirror(grid, gset, bc, !bodies_.empty()));
+  } else {
+    gas_ = std::make_unique<GasSolver<D>>(grid, gset, bc, !bodies_.empty());
+  }
+  const GasGrid<D>& mine = gas_->grid();  // this rank's slab, or the whole grid
   if (dem_) {
-    coupling_ = std::make_unique<GasParticleCoupling<D>>(grid, gs.drag, floor, gs.void_fraction_2d,
+    coupling_ = std::make_unique<GasParticleCoupling<D>>(mine, gs.drag, floor, gs.void_fraction_2d,
                                                          gs.coupling_at_bodies);
-    if (ranks_ > 1) coupling_->set_ranks(dem_->halo()->comm());  // the gas whole on every rank, its sources summed
+    if (gas_halo_) coupling_->set_slab(gas_halo_);  // the spread beside a cut handed to its owner
     dem_->hold_external_force();
-  } else gas_only_eps_.assign(grid.total, 1.0);  // no particles: the gas fills every cell
+  } else gas_only_eps_.assign(mine.total, 1.0);  // no particles: the gas fills every cell
   if (!bodies_.empty()) {
     std::array<double, D> up{};
     for (int a = 0; a < D; ++a) up[a] = s_.upper[a];
     std::array<bool, D> per{};  // the bodies repeat with the particles' domain
     for (int a = 0; a < D; ++a) per[a] = s_.periodic[a];
-    ibm_ = std::make_unique<ImmersedBoundary<D>>(grid, up, threads_, &per);
+    ibm_ = std::make_unique<ImmersedBoundary<D>>(mine, up, threads_, &per);  // positions from domain indices
     ibm_->update(bodies_);
     if (coupling_) coupling_->set_solid_fraction(&ibm_->cell_alpha(), &ibm_->face_alpha());
   }
   if (resume) {  // the gas as it was; the particles' drag came with the DEM state
-    gas_->load_state(*resume);
+    if (divide) {  // the whole grid's state read on every rank, each keeping its slab's part
+      GasSolver<D> whole = GasSolver<D>::output_mirror(grid, gset, bc, !bodies_.empty());
+      whole.load_state(*resume);
+      gas_->take_part(whole);
+      if (gas_out_) *gas_out_ = std::move(whole);
+    } else {
+      gas_->load_state(*resume);
+    }
     std::vector<double> g;
     resume->array("run/gas_stats", g, 7);
     gas_stats_.steps = static_cast<std::uint64_t>(g[0]);
@@ -322,6 +340,7 @@ int Simulation<D>::advance() {
   auto t2 = Clock::now();
   if (dem_) coupling_->particle_forces(dem_->particles(), dem_->owned(), *gas_, dem_->external_force());  // Eq. 3, held
   if (ibm_) ibm_->collect_forces(bodies_, *gas_);                                         // Eqs. 28-29: - int f' dV
+  if (ibm_ && gas_halo_) sum_body_gas_forces();
   auto t3 = Clock::now();
   auto& g = gas_stats_;
   ++g.steps;
@@ -335,6 +354,27 @@ int Simulation<D>::advance() {
   g.coupling_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
   g.gas_seconds += std::chrono::duration<double>(t2 - t1).count();
   return sub_;
+}
+
+template <int D>
+void Simulation<D>::sum_body_gas_forces() {
+  constexpr int kSpin = static_cast<int>(sizeof(Spin<D>) / sizeof(double));
+  std::vector<double> v;
+  for (const auto& b : bodies_) {
+    for (int a = 0; a < D; ++a) v.push_back(b.gas_force[a]);
+    const double* w = reinterpret_cast<const double*>(&b.gas_torque);
+    v.insert(v.end(), w, w + kSpin);
+  }
+  std::vector<double> sum(v.size());
+  const MPI_Comm comm = solver_comm();
+  MPI_Reduce(v.data(), sum.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM, 0, comm);
+  MPI_Bcast(sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, 0, comm);
+  std::size_t k = 0;
+  for (auto& b : bodies_) {
+    for (int a = 0; a < D; ++a) b.gas_force[a] = sum[k++];
+    double* w = reinterpret_cast<double*>(&b.gas_torque);
+    for (int c = 0; c < kSpin; ++c) w[c] = sum[k++];
+  }
 }
 
 template <int D>

@@ -44,15 +44,17 @@ std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const 
   return split;
 }
 
-// The gas alone: nothing to balance but the cells, whole on every rank; the
-// slabs (equal cell counts along the axis a bed would be cut along) share
-// out its linear systems.
+// The gas alone: nothing to balance but the cells; the grid is divided
+// into slabs of equal cell counts along the axis a bed would be cut along,
+// each rank stepping its own (its linear systems' rows too).
 template <int D>
 SlabSplit Simulation<D>::gas_slabs(const Box& box, const Vec<D>& g, int n) {
   const int axis = slab_axis<D>(box, g), cells = s_.gas->cells[axis];
-  if (cells < n)
+  constexpr int kPlanes = GasGrid<D>::kGhost;  // a halo one rank deep
+  if (cells < kPlanes * n)
     throw InputError(s_.file + ": [gas] cells has " + std::to_string(cells) + " along " + "xyz"[axis] + ", too few for " +
-                     std::to_string(n) + " MPI ranks (each needs a plane of cells): at most " + std::to_string(cells));
+                     std::to_string(n) + " MPI ranks (each needs " + std::to_string(kPlanes) +
+                     " planes of cells): at most " + std::to_string(cells / kPlanes));
   SlabSplit split;
   split.axis = axis;
   split.ranks = n;
@@ -61,8 +63,7 @@ SlabSplit Simulation<D>::gas_slabs(const Box& box, const Vec<D>& g, int n) {
   for (int r = 0; r <= n; ++r) split.cut.push_back(r == n ? s_.upper[axis] : s_.lower[axis] + (r * cells / n) * h);
   ranks_ = n;
   std::ostringstream d;
-  d << n << " MPI ranks, the gas alone: the grid whole on every rank, its linear systems shared along " << "xyz"[axis]
-    << ": cells";
+  d << n << " MPI ranks, the gas alone: the grid divided into slabs along " << "xyz"[axis] << ": cells";
   for (int f : cells_of_slabs(split, s_.lower[axis], h, cells)) d << " " << f;
   decomposition_ = d.str();
   return split;
@@ -80,8 +81,15 @@ double Simulation<D>::all_sum(double x) const {
 
 template <int D>
 void Simulation<D>::gather(bool checkpoint) {
-  if (ranks_ == 1 || !dem_) return;  // the gas alone: rank 0's gas is every rank's
+  if (ranks_ == 1) return;
+  if (!dem_) {  // the gas alone: every rank's slab onto rank 0's whole grid (all of it for a checkpoint)
+    if (gas_) gas_->gather_to(gas_out_.get(), checkpoint);
+    if (gas_halo_ && ibm_) cell_alpha_out_ = gas_halo_->gather(ibm_->cell_alpha());
+    return;
+  }
   if (pieces_) throw RunError("a gather while the last checkpoint's pieces are still served (a bug)");
+  if (gas_) gas_->gather_to(gas_out_.get(), checkpoint);  // the slabs onto rank 0's whole grid
+  if (gas_halo_ && ibm_) cell_alpha_out_ = gas_halo_->gather(ibm_->cell_alpha());
   const DemSolver<D>& dem = *dem_;
   const std::size_t n = dem.owned();
   const int wf = s_.output.contact_force ? D : 0, wz = s_.output.coordination_number ? 1 : 0;

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "ibdem/ibm/solid_fraction.hpp"
+#include "ibdem/util/error.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
 
@@ -38,6 +40,14 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   if (fluid && !alpha_faces_) throw std::logic_error("GasParticleCoupling: the fluid part needs the faces' alpha too");
   std::vector<double> vp(g_.total, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (slab_) {  // the stencil must stay within the slab's ghost planes
+      const int ax = slab_->axis();
+      const double at = (p.x[i][ax] - g_.lower[ax]) / g_.h[ax] - g_.first[ax];
+      if (!(at >= -1.5 && at <= g_.n[ax] + 1.5))
+        throw RunError("particle id " + std::to_string(p.id[i]) + " lies " + std::to_string(at) +
+                       " cells from its rank's gas slab of " + std::to_string(g_.n[ax]) +
+                       " cells, beyond its ghost planes (a particle that left its slab between rebuilds?)");
+    }
     cell_w_[i] = grid_stencil(g_, p.x[i]);
     for (int a = 0; a < D; ++a) face_w_[i][a] = grid_stencil(g_, p.x[i], a);
     if (fluid) {
@@ -48,7 +58,7 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
     const double v = hoomans_ ? M_PI * r * r : sphere_volume(r);  // a disc's area, or the sphere's volume
     for (int c = 0; c < kCorners; ++c) vp[cell_w_[i].idx[c]] += cell_w_[i].w[c] * v;
   }
-  if (comm_ != MPI_COMM_NULL) sum_everywhere(comm_, vp);  // the hat weights straddle rank borders
+  combine(vp);  // the hat weights straddle rank borders
   const double vc = hoomans_ ? g_.cell_volume() / g_.depth : g_.cell_volume();  // a cell's area, or volume
   // With the fluid weights the particles fill the fluid part (1 - alpha)
   // V_cell: Eq. 20's real void fraction directly, and eps_e = alpha + (1 -
@@ -74,9 +84,29 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
     eps_real_[c] = std::clamp(er, eps_floor_, 1.0);
     eps_[c] = al + (1 - al) * eps_real_[c];
   }
+  if (slab_) {
+    slab_->fill(eps_);  // for the interpolation (deposit_drag) beside a cut
+    if (fluid) slab_->fill(eps_real_);
+    double c[3] = {static_cast<double>(floored_), static_cast<double>(real_floored_), -min_raw_};
+    MPI_Allreduce(MPI_IN_PLACE, c, 2, MPI_DOUBLE, MPI_SUM, slab_->comm());
+    MPI_Allreduce(MPI_IN_PLACE, c + 2, 1, MPI_DOUBLE, MPI_MAX, slab_->comm());
+    floored_ = static_cast<std::size_t>(c[0]);
+    real_floored_ = static_cast<std::size_t>(c[1]);
+    min_raw_ = -c[2];
+  }
   max_floored_ = std::max(max_floored_, floored_);
   if (fluid) max_real_floored_ = std::max(max_real_floored_, real_floored_);
   return eps_;
+}
+
+template <int D>
+void GasParticleCoupling<D>::combine(std::vector<double>& f) const {
+  if (slab_) {
+    slab_->add_back(f);
+    slab_->fill(f);
+  } else if (comm_ != MPI_COMM_NULL) {
+    sum_everywhere(comm_, f);
+  }
 }
 
 template <int D>
@@ -99,6 +129,11 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
     real_floored_ = 0;
     for (std::size_t c : cells_)
       if (eps_real_[c] < eps_floor_) ++real_floored_;
+    if (slab_) {
+      double c = static_cast<double>(real_floored_);
+      MPI_Allreduce(MPI_IN_PLACE, &c, 1, MPI_DOUBLE, MPI_SUM, slab_->comm());
+      real_floored_ = static_cast<std::size_t>(c);
+    }
     max_real_floored_ = std::max(max_real_floored_, real_floored_);
     for (double& e : eps_real_) e = std::clamp(e, eps_floor_, 1.0);
     eps_ptr = &eps_real_;
@@ -132,10 +167,8 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
         S[st.idx[c]] += wb * v_dep_[i][a];
       }
     }
-    if (comm_ != MPI_COMM_NULL) {
-      sum_everywhere(comm_, B);
-      sum_everywhere(comm_, S);
-    }
+    combine(B);
+    combine(S);
   }
 }
 

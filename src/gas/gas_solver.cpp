@@ -3,6 +3,8 @@
 // pressure_correction.cpp.
 #include "ibdem/gas/gas_solver.hpp"
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,13 +18,42 @@
 namespace ibdem {
 
 template <int D>
+GasSolver<D>::GasSolver(std::shared_ptr<const GasGhostExchange<D>> slab, GasSettings settings,
+                        std::array<GasBoundary, 2 * D> bc, bool bodies)
+    : GasSolver(slab->local(), [&] {
+        settings.linear_ranks.local_rows = slab->divided();
+        return settings;
+      }(), bc, bodies, slab) {}
+
+template <int D>
 GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies)
-    : g_(std::move(grid)), s_(settings), bc_(bc), bodies_(bodies) {
+    : GasSolver(std::move(grid), std::move(settings), bc, bodies, nullptr) {}
+
+template <int D>
+GasSolver<D> GasSolver<D>::output_mirror(GasGrid<D> whole, GasSettings settings, std::array<GasBoundary, 2 * D> bc,
+                                         bool bodies) {
+  settings.linear_ranks = {};
+  return GasSolver(std::move(whole), std::move(settings), bc, bodies, nullptr, false);
+}
+
+template <int D>
+GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies,
+                        std::shared_ptr<const GasGhostExchange<D>> slab, bool systems)
+    : g_(std::move(grid)), s_(std::move(settings)), bc_(bc), bodies_(bodies) {
+  if (slab && slab->divided()) slab_ = std::move(slab);
+  nd_ = slab_ ? slab_->whole().n : g_.n;
+  if (slab_) {
+    const int ax = slab_->axis();
+    cut_lo_[ax] = slab_->cut_below();
+    cut_hi_[ax] = slab_->cut_above();
+  }
+  domain_cells_ = 1;
+  for (int a = 0; a < D; ++a) domain_cells_ *= nd_[a];
   k_ = s_.molar_mass / (kGasConstant * s_.temperature);  // Eq. 12
   rho0_ = k_ * s_.pressure;
   for (int a = 0; a < D; ++a) {
     if (g_.periodic[a]) bc_[2 * a].type = bc_[2 * a + 1].type = GasFace::Periodic;
-    if (!g_.periodic[a] && g_.n[a] < 2)
+    if (!g_.periodic[a] && nd_[a] < 2)
       throw InputError("[gas] cells: a non-periodic axis needs at least 2 cells");
   }
   const std::size_t T = g_.total;
@@ -34,32 +65,12 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
       for (auto* f : {&fprime_[a], &uf_[a]}) f->assign(T, 0.0);
   }
   cells_ = g_.interior();
-  ordinal_.assign(T, -1);
-  std::vector<int> ord_of(T, -1);
-  for (std::size_t r = 0; r < cells_.size(); ++r) ord_of[cells_[r]] = static_cast<int>(r);
-  for (std::size_t k = 0; k < T; ++k) {
-    auto c = g_.coords(k);
-    bool inside = true;
-    for (int a = 0; a < D; ++a) {
-      if (g_.periodic[a]) c[a] = ((c[a] % g_.n[a]) + g_.n[a]) % g_.n[a];
-      inside = inside && c[a] >= 0 && c[a] < g_.n[a];
-    }
-    if (inside) ordinal_[k] = ord_of[g_.index(c)];
-  }
-  // Faces whose momentum is solved: interior faces, the periodic faces
-  // 0..n-1, and pressure-boundary faces.
-  for (int a = 0; a < D; ++a) {
-    for (std::size_t c : cells_) {
-      const int i = g_.coords(c)[a];
-      if (g_.periodic[a] || i > 0 || bc_[2 * a].type == GasFace::Pressure) solved_[a].push_back(c);
-      if (!g_.periodic[a] && i == g_.n[a] - 1 && bc_[2 * a + 1].type == GasFace::Pressure)
-        solved_[a].push_back(c + g_.stride[a]);
-    }
-    std::sort(solved_[a].begin(), solved_[a].end());
-  }
+  make_solved_faces();
+  // The pressure correction's unknowns: the domain's cells (this rank's
+  // share of them, its cells in storage order, when divided).
   StructBox<D> box;
   for (int a = 0; a < D; ++a) {
-    box.hi[a] = g_.n[a] - 1;
+    box.hi[a] = nd_[a] - 1;
     box.periodic[a] = g_.periodic[a];
   }
   const std::size_t N = cells_.size();
@@ -67,8 +78,47 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
   prhs_.assign(N, 0.0);
   psol_.assign(N, 0.0);
   pwarm_.assign(N, 0.0);
+  if (!systems) return;  // an output mirror
   psys_ = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::General, s_.linear_ranks);
   if (s_.implicit_viscous) make_viscous_systems();
+}
+
+// Faces whose momentum is solved: interior faces (a face on a cut is the
+// upper slab's), the periodic faces 0..n-1, and pressure-boundary faces.
+template <int D>
+void GasSolver<D>::make_solved_faces() {
+  for (int a = 0; a < D; ++a) {
+    for (std::size_t c : cells_) {
+      const int i = g_.coords(c)[a];
+      if (g_.periodic[a] || cut_lo_[a] || i > 0 || bc_[2 * a].type == GasFace::Pressure) solved_[a].push_back(c);
+      if (!g_.periodic[a] && !cut_hi_[a] && i == g_.n[a] - 1 && bc_[2 * a + 1].type == GasFace::Pressure)
+        solved_[a].push_back(c + g_.stride[a]);
+    }
+    std::sort(solved_[a].begin(), solved_[a].end());
+  }
+}
+
+template <int D>
+void GasSolver<D>::sum_ranks(double* v, int n) const {
+  if (slab_) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, s_.linear_ranks.comm);
+}
+
+template <int D>
+double GasSolver<D>::max_ranks(double v) const {
+  if (slab_) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, s_.linear_ranks.comm);
+  return v;
+}
+
+template <int D>
+int GasSolver<D>::rank_of_max(double v) const {
+  if (!slab_) return 0;
+  struct {
+    double v;
+    int rank;
+  } mine{std::isnan(v) ? HUGE_VAL : v, 0};
+  MPI_Comm_rank(s_.linear_ranks.comm, &mine.rank);
+  MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE_INT, MPI_MAXLOC, s_.linear_ranks.comm);
+  return mine.rank;
 }
 
 // The faces of component a that are unknowns of the viscous predictor:
@@ -78,26 +128,40 @@ template <int D>
 void GasSolver<D>::make_viscous_systems() {
   for (int a = 0; a < D; ++a) {
     ViscousSystem& vs = visc_[a];
-    StructBox<D> box;
+    StructBox<D> box;  // the domain's faces (domain indices)
     for (int b = 0; b < D; ++b) {
       box.lo[b] = b == a && !g_.periodic[a] ? 1 : 0;
-      box.hi[b] = b == a && !g_.periodic[a] ? g_.n[a] - 1 : g_.n[b] - 1;
+      box.hi[b] = b == a && !g_.periodic[a] ? nd_[a] - 1 : nd_[b] - 1;
       box.periodic[b] = g_.periodic[b];
     }
     bool empty = false;
     for (int b = 0; b < D; ++b) empty = empty || box.hi[b] < box.lo[b];
     if (empty) continue;
-    const std::size_t n = box.size();
+    // This slab's share of them (slab indices; all of them undivided): the
+    // faces of its cells, a face on a cut being the upper slab's. A
+    // neighbour beyond the share's edge along a cut is on another rank (-2).
+    StructBox<D> mine = box;
+    for (int b = 0; b < D; ++b) {
+      mine.lo[b] = std::max(box.lo[b], g_.first[b]) - g_.first[b];
+      mine.hi[b] = std::min(box.hi[b], g_.first[b] + g_.n[b] - 1) - g_.first[b];
+      mine.periodic[b] = wraps(b);
+    }
+    const std::size_t n = mine.size();
     vs.faces.resize(n);
     vs.neighbor.assign(n * 2 * D, -1);
     for (std::size_t q = 0; q < n; ++q) {
-      const std::array<int, D> c = box.coords(q);
+      const std::array<int, D> c = mine.coords(q);
       std::array<int, D> cell{};
-      for (int b = 0; b < D; ++b) cell[b] = c[b] + box.lo[b];
+      for (int b = 0; b < D; ++b) cell[b] = c[b] + mine.lo[b];
       vs.faces[q] = g_.index(cell);
       for (int b = 0; b < D; ++b)
-        for (int side = 0; side < 2; ++side) vs.neighbor[q * 2 * D + 2 * b + side] = box.neighbor(q, b, side ? 1 : -1);
+        for (int side = 0; side < 2; ++side) {
+          long nb = mine.neighbor(q, b, side ? 1 : -1);
+          if (nb < 0 && cut(b, side) && cell[b] == (side ? mine.hi[b] : mine.lo[b])) nb = -2;
+          vs.neighbor[q * 2 * D + 2 * b + side] = nb;
+        }
     }
+    if (slab_) vs.ustar.assign(g_.total, 0.0);
     for (auto* v : {&vs.rhs, &vs.u, &vs.diag_v, &vs.rhs_bc}) v->assign(n, 0.0);
     vs.coef.assign(n * StructSystem<D>::kSlots, 0.0);
     vs.sys = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::DiagonallyDominant, s_.linear_ranks);
@@ -123,7 +187,8 @@ void GasSolver<D>::initialize(const std::vector<double>& eps_e) {
       const double gk = s_.gravity[a] * g_.h[a] * k_ / 2;
       if (g_.periodic[a] || gk == 0) continue;
       const double r = (1 + gk) / (1 - gk);  // p_i / p_{i-1}
-      const int from_top = gk < 0 ? i[a] - (g_.n[a] - 1) : i[a];
+      const int ia = domain_index(a, i[a]);
+      const int from_top = gk < 0 ? ia - (nd_[a] - 1) : ia;
       p *= std::pow(r, from_top);
     }
     p_[c] = p;
@@ -147,6 +212,7 @@ template <int D>
 double GasSolver<D>::total_mass() const {
   double m = 0;
   for (std::size_t c : cells_) m += mass_[c];
+  sum_ranks(&m, 1);
   return m * g_.cell_volume();
 }
 
@@ -170,6 +236,7 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc, co
   for (int b = 0; b < D; ++b) {
     const int n = g_.n[b];
     for (int side = 0; side < 2; ++side) {
+      if (cut(b, side)) continue;  // fill_slab below
       const GasBoundary& bc = bc_[2 * b + side];
       for (int k = 1; k <= G; ++k) {
         const int ghost = side == 0 ? -k : n - 1 + k;
@@ -187,6 +254,22 @@ void GasSolver<D>::fill_cell_ghosts(std::vector<double>& f, bool pressure_bc, co
       }
     }
   }
+  fill_slab(f);
+}
+
+template <int D>
+void GasSolver<D>::wrap_ghost_planes(std::vector<double>& f) const {
+  constexpr int G = GasGrid<D>::kGhost;
+  for (int b = 0; b < D; ++b) {
+    if (!wraps(b)) continue;
+    const int n = g_.n[b];
+    const std::ptrdiff_t sb = g_.stride[b];
+    for (int k = 1; k <= G; ++k) {
+      detail::for_each_in_plane(g_, b, -k, [&](std::size_t idx) { f[idx] = f[idx + n * sb]; });
+      detail::for_each_in_plane(g_, b, n - 1 + k, [&](std::size_t idx) { f[idx] = f[idx - n * sb]; });
+    }
+  }
+  fill_slab(f);
 }
 
 template <int D>
@@ -242,6 +325,7 @@ void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) c
       const int n = g_.n[b];
       const std::ptrdiff_t sb = g_.stride[b];
       for (int side = 0; side < 2; ++side) {
+        if (cut(b, side)) continue;  // fill_slab below
         const GasBoundary& bc = bc_[2 * b + side];
         if (b == a) {
           // Normal component: faces 0..n are real; ghosts -1, -2 and n+1.
@@ -259,7 +343,7 @@ void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) c
               f[idx] = bc.fixed_flux() ? 2 * f[fb] - f[mirror] : f[fb];
             });
           }
-          if (g_.periodic[b] && side == 1)
+          if (wraps(b) && side == 1)
             detail::for_each_in_plane(g_, b, n, [&](std::size_t idx) { f[idx] = f[idx - n * sb]; });
         } else {
           // Tangential component: ghost cells mirror the interior about the face.
@@ -284,6 +368,7 @@ void GasSolver<D>::fill_velocity_ghosts(std::array<std::vector<double>, D>& u) c
         }
       }
     }
+    fill_slab(f);
   }
 }
 
@@ -293,6 +378,7 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
     const int n = g_.n[a];
     const std::ptrdiff_t sa = g_.stride[a];
     if (g_.periodic[a]) {
+      if (!wraps(a)) continue;  // divided: fill_slab below
       // Every component wraps along a periodic axis (face n is face 0).
       for (int c = 0; c < D; ++c)
         for (int ghost : {-2, -1, n, n + 1}) {
@@ -302,6 +388,7 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
       continue;
     }
     for (int side = 0; side < 2; ++side) {
+      if (cut(a, side)) continue;
       const GasBoundary& bc = bc_[2 * a + side];
       const int face = side == 0 ? 0 : n;
       const double inward = side == 0 ? 1.0 : -1.0;
@@ -319,6 +406,7 @@ void GasSolver<D>::apply_flux_boundaries(std::array<std::vector<double>, D>& G) 
       });
     }
   }
+  for (int c = 0; c < D; ++c) fill_slab(G[c]);
 }
 
 // ---- the step --------------------------------------------------------------
@@ -327,6 +415,7 @@ template <int D>
 const GasStepStats& GasSolver<D>::step(const GasStepInput<D>& in) {
   using Clock = std::chrono::steady_clock;
   if (!in.void_fraction) throw std::logic_error("GasSolver::step: no void fraction");
+  if (!psys_) throw std::logic_error("GasSolver::step: an output mirror does not step");
   if (bodies_ != (in.solid_fraction != nullptr) || (in.solid_fraction != nullptr) != (in.object_velocity != nullptr))
     throw std::logic_error("GasSolver::step: body inputs must match the solver's construction");
   in_ = in;
@@ -399,6 +488,11 @@ void GasSolver<D>::update_drive() {
     per_gradient += w * d * dt * ef;
     open += w;
   }
+  double sums[3] = {free_flux, per_gradient, open};
+  sum_ranks(sums, 3);
+  free_flux = sums[0];
+  per_gradient = sums[1];
+  open = sums[2];
   // [gas.drive] ramp_time: U rises linearly from 0, as a mass inflow's ramp does.
   const double target = rho0_ * s_.drive_velocity * ramp_fraction(s_.drive_ramp_time) * open;
   drive_dpdx_ = open > 0 ? (free_flux - target) / per_gradient : 0.0;
@@ -444,8 +538,10 @@ void GasSolver<D>::predict_fluxes() {
         dfac_[a][f] = d * ef * dt / ha;
       }
     }
-    if (g_.periodic[a])  // face n is face 0
+    if (wraps(a))  // face n is face 0
       detail::for_each_in_plane(g_, a, g_.n[a], [&](std::size_t idx) { dfac_[a][idx] = dfac_[a][idx - g_.n[a] * sa]; });
+    else if (slab_ && a == slab_->axis())
+      fill_slab(dfac_[a]);  // face n on a cut is the next slab's face 0
   }
   apply_flux_boundaries(G_);
 }
@@ -465,7 +561,7 @@ double GasSolver<D>::continuity_residual() {
     resid_[c] = r;
     worst = std::max(worst, std::abs(r) / mass_old_[c]);
   }
-  return worst;
+  return max_ranks(worst);
 }
 
 template <int D>
@@ -502,6 +598,14 @@ void GasSolver<D>::finish_step(bool advance_mass) {
     const double drive = a == s_.drive_axis ? drive_dpdx_ : 0.0;
     for (std::size_t f : solved_[a]) gradp_[a][f] = (p_[f] - p_[f - sa]) / g_.h[a] + drive;
   }
+  // What the particles read at their stencils' corners (Eq. 3: u_f, grad
+  // p, div tau) in the ghost planes too: wrapped along a periodic axis,
+  // from the neighbour beyond a cut.
+  for (int a = 0; a < D; ++a) {
+    wrap_ghost_planes(gradp_[a]);
+    wrap_ghost_planes(divtau_[a]);
+    if (bodies_) wrap_ghost_planes(uf_[a]);
+  }
   // Convective CFL number of the explicit terms.
   double worst = 0;
   std::size_t where = cells_[0];
@@ -514,12 +618,18 @@ void GasSolver<D>::finish_step(bool advance_mass) {
       where = c;
     }
   }
+  const double mine = worst;
+  worst = max_ranks(worst);
   stats_.max_cfl = worst;
   if (worst > 1.0 && steps_ > 0) {
     std::ostringstream m;
-    const auto i = g_.coords(where);
     m << "gas step " << steps_ + 1 << ": the convective CFL number reached " << worst << " in cell (";
-    for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
+    if (mine == worst) {
+      const auto i = g_.coords(where);
+      for (int a = 0; a < D; ++a) m << (a ? ", " : "") << domain_index(a, i[a]);
+    } else {
+      m << "on another rank";
+    }
     m << "); the explicit momentum terms are unstable above 1: lower [gas] time_step below "
       << dt / worst << " s";
     throw RunError(m.str());
@@ -540,12 +650,19 @@ void GasSolver<D>::report_divergence() const {
   }
   std::ostringstream m;
   const auto i = g_.coords(where);
+  const int owner = rank_of_max(worst);
+  int me = 0;
+  if (slab_) MPI_Comm_rank(s_.linear_ranks.comm, &me);
   m << "gas step " << steps_ + 1 << ": the SIMPLE loop did not converge (continuity residual " << stats_.residual
     << " after " << stats_.iterations << " pressure corrections, above [gas] divergence_residual = "
     << s_.divergence_residual << "); worst in cell (";
-  for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
-  m << ") with p = " << p_[where] << " Pa, eps = " << eps_[where]
-    << ". Likely causes: a gas time step too large for the pressure waves or the drag (lower [gas] time_step), "
+  if (owner == me) {
+    for (int a = 0; a < D; ++a) m << (a ? ", " : "") << domain_index(a, i[a]);
+    m << ") with p = " << p_[where] << " Pa, eps = " << eps_[where];
+  } else {
+    m << "on rank " << owner << ")";
+  }
+  m << ". Likely causes: a gas time step too large for the pressure waves or the drag (lower [gas] time_step), "
        "a body moving too far per step, or boundary pressures far apart; raising [gas] max_iterations helps only "
        "a slowly converging loop";
   throw RunError(m.str());
@@ -553,19 +670,29 @@ void GasSolver<D>::report_divergence() const {
 
 template <int D>
 void GasSolver<D>::check_finite() const {
+  std::size_t bad = 0;
+  bool found = false;
   for (std::size_t c : cells_) {
     bool ok = std::isfinite(p_[c]) && p_[c] > 0;
     for (int a = 0; a < D; ++a) ok = ok && std::isfinite(u_[a][c]);
     if (!ok) {
-      std::ostringstream m;
-      const auto i = g_.coords(c);
-      m << "gas step " << steps_ << ": non-finite or non-positive gas state in cell (";
-      for (int a = 0; a < D; ++a) m << (a ? ", " : "") << i[a];
-      m << "): p = " << p_[c];
-      for (int a = 0; a < D; ++a) m << ", u" << "xyz"[a] << " = " << u_[a][c];
-      throw RunError(m.str());
+      bad = c;
+      found = true;
+      break;
     }
   }
+  if (!(max_ranks(found ? 1.0 : 0.0) > 0)) return;  // every rank decides alike
+  std::ostringstream m;
+  m << "gas step " << steps_ << ": non-finite or non-positive gas state in cell (";
+  if (!found) {
+    m << "on another rank)";
+    throw RunError(m.str());
+  }
+  const auto i = g_.coords(bad);
+  for (int a = 0; a < D; ++a) m << (a ? ", " : "") << domain_index(a, i[a]);
+  m << "): p = " << p_[bad];
+  for (int a = 0; a < D; ++a) m << ", u" << "xyz"[a] << " = " << u_[a][bad];
+  throw RunError(m.str());
 }
 
 template <int D>

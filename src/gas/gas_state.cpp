@@ -2,6 +2,8 @@
 // every field that carries from one step to the next, in storage order with
 // the ghosts (written with its grid shape), and the pressure solver's warm
 // start.
+#include <algorithm>
+#include <iterator>
 #include <string>
 
 #include "gas_internal.hpp"
@@ -72,6 +74,64 @@ void GasSolver<D>::load_state(const StateReader& r) {
   initialized_ = true;
 }
 
+template <int D>
+void GasSolver<D>::gather_to(GasSolver* whole, bool all) const {
+  // What probes and frames read, by the last part of the field's name.
+  auto read_by_outputs = [](const std::string& name) {
+    static const char* const kOutput[] = {"pressure",          "density",           "void_fraction", "mass",
+                                          "velocity",          "mass_flux",         "pressure_gradient",
+                                          "stress_divergence", "virtual_force",     "fluid_velocity"};
+    const std::string last = name.substr(name.rfind('/') + 1);
+    return std::find(std::begin(kOutput), std::end(kOutput), last) != std::end(kOutput);
+  };
+  std::vector<std::vector<double>*> into;
+  if (whole)
+    for_each_state_field(*whole, [&](const std::string&, std::vector<double>& f, bool) { into.push_back(&f); });
+  std::size_t k = 0;
+  for_each_state_field(*this, [&](const std::string& name, const std::vector<double>& f, bool) {
+    const std::size_t at = k++;
+    if (!all && !read_by_outputs(name)) return;  // the same on every rank: the names are
+    std::vector<double> g = f.empty() ? f : slab_ ? slab_->gather(f) : f;  // a body field without bodies: empty
+    if (whole) *into[at] = std::move(g);
+  });
+  if (whole) {
+    whole->drive_dpdx_ = drive_dpdx_;
+    whole->steps_ = steps_;
+    whole->stats_ = stats_;
+    whole->initialized_ = initialized_;
+  }
+  if (!all) return;
+  // The warm start (one value per interior cell, in storage order) through a cell field.
+  std::vector<double> w(g_.total, 0.0);
+  for (std::size_t r = 0; r < cells_.size(); ++r) w[cells_[r]] = pwarm_[r];
+  if (slab_) w = slab_->gather(w);
+  if (!whole) return;
+  for (std::size_t r = 0; r < whole->cells_.size(); ++r) whole->pwarm_[r] = w[whole->cells_[r]];
+}
+
+template <int D>
+void GasSolver<D>::take_part(const GasSolver& whole) {
+  std::vector<const std::vector<double>*> from;
+  for_each_state_field(whole, [&](const std::string&, const std::vector<double>& f, bool) { from.push_back(&f); });
+  std::size_t k = 0;
+  for_each_state_field(*this, [&](const std::string&, std::vector<double>& f, bool) {
+    const std::vector<double>& w = *from[k++];
+    f = w.empty() ? w : slab_ ? slab_->part(w) : w;
+  });
+  std::vector<double> w(whole.g_.total, 0.0);
+  for (std::size_t r = 0; r < whole.cells_.size(); ++r) w[whole.cells_[r]] = whole.pwarm_[r];
+  if (slab_) w = slab_->part(w);
+  for (std::size_t r = 0; r < cells_.size(); ++r) pwarm_[r] = w[cells_[r]];
+  drive_dpdx_ = whole.drive_dpdx_;
+  steps_ = whole.steps_;
+  stats_ = whole.stats_;
+  initialized_ = whole.initialized_;
+}
+
+template void GasSolver<2>::gather_to(GasSolver<2>*, bool) const;
+template void GasSolver<3>::gather_to(GasSolver<3>*, bool) const;
+template void GasSolver<2>::take_part(const GasSolver<2>&);
+template void GasSolver<3>::take_part(const GasSolver<3>&);
 template void GasSolver<2>::save_state(StateWriter&) const;
 template void GasSolver<3>::save_state(StateWriter&) const;
 template void GasSolver<2>::load_state(const StateReader&);

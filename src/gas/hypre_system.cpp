@@ -43,6 +43,7 @@ class HypreSystem final : public StructSystem<D> {
       lo_[a] = box.lo[a];
       hi_[a] = box.hi[a];
     }
+    local_ = ranks.local_rows && ranks.divided();
     if (ranks.divided()) share(ranks);
     const MPI_Comm comm = comm_;
     HYPRE_StructGridCreate(comm, D, &grid_);
@@ -66,10 +67,16 @@ class HypreSystem final : public StructSystem<D> {
     HYPRE_StructVectorCreate(comm, grid_, &x_);
     HYPRE_StructVectorInitialize(b_);
     HYPRE_StructVectorInitialize(x_);
+    if (local_) {
+      HYPRE_StructVectorCreate(comm, grid_, &r_);
+      HYPRE_StructVectorInitialize(r_);
+    }
   }
 
   ~HypreSystem() override {
     destroy_solvers();
+    if (r_) HYPRE_StructVectorDestroy(r_);
+    if (ax_) HYPRE_StructVectorDestroy(ax_);
     HYPRE_StructVectorDestroy(x_);
     HYPRE_StructVectorDestroy(b_);
     HYPRE_StructMatrixDestroy(A_);
@@ -114,6 +121,7 @@ class HypreSystem final : public StructSystem<D> {
     // ends further from the solution than it started (BiCGSTAB wandering
     // on a right-hand side at round-off, seen at [gas] tolerance 1e-12) is
     // done again by the diagonally preconditioned BiCGSTAB, and counted.
+    if (local_) return its + check_local(a, b, x, rel_tol, abs_tol);
     const double r0 = residual_norm(a, b, x);
     std::vector<double> guess = x;
     solution(x);
@@ -180,9 +188,67 @@ class HypreSystem final : public StructSystem<D> {
         for (std::size_t i0 = 0; i0 < sub[0]; ++i0) f(k++, row + i0);
       }
   }
+  // Local rows (SystemRanks::local_rows): x holds this rank's first guess;
+  // the residuals before and after the solve are hypre's b - A x over all
+  // ranks (the rows' neighbours across a cut are on other ranks). A solve
+  // that ended further from the solution than it started is done again by
+  // the diagonally preconditioned BiCGSTAB on the whole box gathered on
+  // every rank, as on one process. Returns the fallback's iterations.
+  long check_local(const std::vector<double>& a, const std::vector<double>& b, std::vector<double>& x,
+                   double rel_tol, double abs_tol) {
+    std::vector<double> guess = x;
+    const double r0 = norm_of_residual(guess);
+    if (!empty_) check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data()), "solution");
+    const double r1 = norm_of_residual(x);
+    if (r1 <= std::max(r0, abs_tol)) return 0;
+    if (!fallback_) fallback_ = make_eigen_system<D>(box_, threads_);
+    ++fallbacks_;
+    const std::vector<double> wa = whole_of(a, StructSystem<D>::kSlots), wb = whole_of(b, 1);
+    std::vector<double> wx = whole_of(guess, 1);
+    const long its = fallback_->solve(wa, wb, wx, rel_tol, abs_tol, true);
+    for_share(rank_, [&](std::size_t k, std::size_t q) { x[k] = wx[q]; });
+    return its;
+  }
+  // ||b - A x|| over all ranks, x this rank's share (hypre's b_ holds b).
+  double norm_of_residual(const std::vector<double>& x) {
+    if (!empty_) {
+      check(HYPRE_StructVectorSetBoxValues(r_, lo_, hi_, const_cast<double*>(x.data())), "residual's x");
+    }
+    HYPRE_StructVectorAssemble(r_);  // r_ = x (x_ keeps hypre's solution)
+    std::vector<double> rb(share_size(rank_));
+    if (!empty_) check(HYPRE_StructVectorGetBoxValues(b_, lo_, hi_, rb.data()), "residual's b");
+    std::vector<double> ax(share_size(rank_), 0.0);
+    if (!ax_) {
+      HYPRE_StructVectorCreate(comm_, grid_, &ax_);
+      HYPRE_StructVectorInitialize(ax_);
+      HYPRE_StructVectorAssemble(ax_);
+    }
+    check(HYPRE_StructMatrixMatvec(1.0, A_, r_, 0.0, ax_), "matrix-vector product");
+    if (!empty_) check(HYPRE_StructVectorGetBoxValues(ax_, lo_, hi_, ax.data()), "matrix-vector product");
+    double sum = 0;
+    for (std::size_t k = 0; k < ax.size(); ++k) sum += (rb[k] - ax[k]) * (rb[k] - ax[k]);
+    MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    return std::sqrt(sum);
+  }
+  // The whole box's array (`width` per point) on every rank from every
+  // rank's share.
+  std::vector<double> whole_of(const std::vector<double>& mine_rows, int width) const {
+    std::vector<int> counts(counts_.size()), starts(starts_.size());
+    for (std::size_t r = 0; r < counts_.size(); ++r) counts[r] = counts_[r] * width;
+    for (std::size_t r = 0; r < starts_.size(); ++r) starts[r] = starts_[r] * width;
+    std::vector<double> all(static_cast<std::size_t>(starts.back())), out(box_.size() * width);
+    MPI_Allgatherv(mine_rows.data(), counts[rank_], MPI_DOUBLE, all.data(), counts.data(), starts.data(),
+                   MPI_DOUBLE, comm_);
+    for (int r = 0; r < static_cast<int>(shares_.size()); ++r)
+      for_share(r, [&](std::size_t k, std::size_t q) {
+        std::copy_n(&all[(starts_[r] + k) * width], width, &out[q * width]);
+      });
+    return out;
+  }
+
   // This rank's values of a whole-box array (`width` per point), for hypre.
   double* mine(const std::vector<double>& all, int width, std::vector<double>& buf) const {
-    if (shares_.empty()) return const_cast<double*>(all.data());
+    if (shares_.empty() || local_) return const_cast<double*>(all.data());
     buf.resize(share_size(rank_) * width);
     for_share(rank_, [&](std::size_t k, std::size_t q) { std::copy_n(&all[q * width], width, &buf[k * width]); });
     return buf.data();
@@ -297,6 +363,7 @@ class HypreSystem final : public StructSystem<D> {
   std::vector<std::pair<int, int>> shares_;  // per rank: its grid indices along axis_ (empty: one process)
   std::vector<int> counts_, starts_;         // points per rank's share, and their offsets
   bool empty_ = false;                       // this rank's share misses the box
+  bool local_ = false;                       // rows and solution of this rank's share only
   std::vector<double> a_mine_, b_mine_, x_mine_, gathered_;
   bool alone_;  // PFMG as the solver, not as BiCGSTAB's preconditioner
   std::unique_ptr<StructSystem<D>> fallback_;
@@ -305,7 +372,7 @@ class HypreSystem final : public StructSystem<D> {
   HYPRE_StructGrid grid_ = nullptr;
   HYPRE_StructStencil stencil_ = nullptr;
   HYPRE_StructMatrix A_ = nullptr;
-  HYPRE_StructVector b_ = nullptr, x_ = nullptr;
+  HYPRE_StructVector b_ = nullptr, x_ = nullptr, r_ = nullptr, ax_ = nullptr;
   HYPRE_StructSolver pfmg_ = nullptr, krylov_ = nullptr;
   bool set_up_ = false;
   long fallbacks_ = 0;
@@ -317,7 +384,12 @@ class HypreSystem final : public StructSystem<D> {
 template <int D>
 std::unique_ptr<StructSystem<D>> make_struct_system(LinearSolverKind kind, const StructBox<D>& box, int threads,
                                                     SystemKind system, const SystemRanks& ranks) {
-  if (kind == LinearSolverKind::Bicgstab) return make_eigen_system<D>(box, threads);
+  if (kind == LinearSolverKind::Bicgstab) {
+    if (ranks.local_rows && ranks.divided())
+      throw InputError("[gas] linear_solver = \"bicgstab\" solves on one process and cannot take a gas grid "
+                       "divided between MPI ranks: use \"multigrid\"");
+    return make_eigen_system<D>(box, threads);
+  }
   return std::make_unique<HypreSystem<D>>(box, threads, system, ranks);
 }
 

@@ -58,8 +58,8 @@ void GasSolver<D>::momentum_terms() {
     for (std::ptrdiff_t q = 0; q < nf; ++q) {
       const std::size_t f = faces[q];
       if (!g_.periodic[a]) {
-        const int i = g_.coords(f)[a];
-        if (i == 0 || i == g_.n[a]) continue;  // pressure-boundary face: below
+        const int i = domain_index(a, g_.coords(f)[a]);
+        if (i == 0 || i == nd_[a]) continue;  // pressure-boundary face: below
       }
       double conv = 0, lap = 0;
       for (int b = 0; b < D; ++b) {
@@ -105,8 +105,8 @@ void GasSolver<D>::momentum_terms() {
     const std::ptrdiff_t sa = g_.stride[a];
     if (!g_.periodic[a])
       for (std::size_t f : solved_[a]) {
-        const int i = g_.coords(f)[a];
-        if (i == 0 || i == g_.n[a]) {
+        const int i = domain_index(a, g_.coords(f)[a]);
+        if (i == 0 || i == nd_[a]) {
           const std::size_t in = i == 0 ? f + sa : f - sa;
           H_[a][f] = H_[a][in];
           divtau_[a][f] = divtau_[a][in];

@@ -31,8 +31,8 @@ long GasSolver<D>::correct_pressure() {
     for (int a = 0; a < D; ++a) {
       const std::ptrdiff_t sa = g_.stride[a];
       const double w = dt / g_.h[a];
-      const bool per = g_.periodic[a];
-      const bool at_lo = !per && i[a] == 0, at_hi = !per && i[a] == g_.n[a] - 1;
+      const bool per = g_.periodic[a];  // a cut is no edge either: its neighbour is on the next slab
+      const bool at_lo = !per && !cut(a, 0) && i[a] == 0, at_hi = !per && !cut(a, 1) && i[a] == g_.n[a] - 1;
       // Next to an outflow face the boundary flux copies the flux below it
       // (zero gradient), so the two cancel in this cell's balance.
       if ((at_lo && bc_[2 * a].type == GasFace::Outflow) || (at_hi && bc_[2 * a + 1].type == GasFace::Outflow)) continue;
@@ -71,24 +71,27 @@ long GasSolver<D>::correct_pressure() {
 
   double bnorm = 0;
   for (double v : prhs_) bnorm += v * v;
+  sum_ranks(&bnorm, 1);
   bnorm = std::sqrt(bnorm);
+  const double cells = domain_cells_;
   long iters = 0;
   if (bnorm > 0) {
     // Solve to linear_tolerance x the SIMPLE tolerance, in Pa, per cell
     // (rms), and by at least a factor 100 (0.4's bound): the SIMPLE loop's
     // next correction takes up what one solve leaves.
-    const double target = s_.linear_tolerance * s_.tolerance * s_.pressure * std::sqrt(static_cast<double>(N));
+    const double target = s_.linear_tolerance * s_.tolerance * s_.pressure * std::sqrt(cells);
     const bool first = stats_.iterations == 0;
     // The first correction of a step starts from the last step's and builds
     // the multigrid hierarchy anew; the others start from zero and reuse it.
     if (first) psol_ = pwarm_;
     else std::fill(psol_.begin(), psol_.end(), 0.0);
-    const double roundoff = 1e-14 * s_.pressure * std::sqrt(static_cast<double>(N));
+    const double roundoff = 1e-14 * s_.pressure * std::sqrt(cells);
     iters = psys_->solve(pcoef_, prhs_, psol_, std::clamp(target / bnorm, 1e-14, 1e-2), roundoff, first);
-    for (double v : psol_)
-      if (!std::isfinite(v))
-        throw RunError("gas step " + std::to_string(steps_ + 1) +
-                       ": the pressure-correction solve (Eq. A10) gave non-finite values");
+    bool finite = true;
+    for (double v : psol_) finite = finite && std::isfinite(v);
+    if (!(max_ranks(finite ? 0.0 : 1.0) == 0))
+      throw RunError("gas step " + std::to_string(steps_ + 1) +
+                     ": the pressure-correction solve (Eq. A10) gave non-finite values");
     if (first) pwarm_ = psol_;
     for (std::ptrdiff_t r = 0; r < N; ++r) {  // Eq. A5
       pstar_[cells_[r]] += psol_[r];

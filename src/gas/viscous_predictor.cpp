@@ -45,8 +45,9 @@ void GasSolver<D>::implicit_viscous() {
           double& off = row[1 + 2 * b + side];
           off = -c;
           diag_v += c;
-          const bool edge = !g_.periodic[b] && (b == a ? (side == 0 ? i[a] == 1 : i[a] == g_.n[a] - 1)
-                                                       : (side == 0 ? i[b] == 0 : i[b] == g_.n[b] - 1));
+          const int ib = domain_index(b, i[b]);  // edges are the domain's, not a cut's
+          const bool edge = !g_.periodic[b] && (b == a ? (side == 0 ? ib == 1 : ib == nd_[a] - 1)
+                                                       : (side == 0 ? ib == 0 : ib == nd_[b] - 1));
           if (!edge) continue;
           off = 0;
           const GasBoundary& bc = bc_[2 * b + side];
@@ -80,6 +81,10 @@ void GasSolver<D>::implicit_viscous() {
     // continuity residual allows (and 1e-13 at most, near round-off).
     const double rel = std::clamp(1e-3 * s_.tolerance, 1e-13, 1e-8);
     stats_.viscous_iterations += vs.sys->solve(vs.coef, vs.rhs, vs.u, rel, 0.0, true);
+    if (slab_) {  // the neighbours across a cut: u* of the next slab
+      for (std::size_t q = 0; q < nf; ++q) vs.ustar[vs.faces[q]] = vs.u[q];
+      fill_slab(vs.ustar);
+    }
     // eps V(u*) with the same stencil and boundary rules, added to H and div tau.
     for (std::size_t q = 0; q < nf; ++q) {
       const std::size_t f = vs.faces[q];
@@ -88,7 +93,9 @@ void GasSolver<D>::implicit_viscous() {
       for (int b = 0; b < D; ++b)
         for (int side = 0; side < 2; ++side) {
           const long nb = vs.neighbor[q * 2 * D + 2 * b + side];
-          if (nb >= 0) ev += ef * (mu + (b == a ? lambda : 0.0)) / (g_.h[b] * g_.h[b]) * vs.u[nb];
+          if (nb == -1) continue;  // beyond the domain's edge
+          const double un = nb >= 0 ? vs.u[nb] : vs.ustar[f + (side ? 1 : -1) * g_.stride[b]];
+          ev += ef * (mu + (b == a ? lambda : 0.0)) / (g_.h[b] * g_.h[b]) * un;
         }
       H_[a][f] += ev;
       divtau_[a][f] += ev / ef;

@@ -97,8 +97,8 @@ TEST_CASE("2 and 4 ranks write the probes, frames and report of one rank", "[mpi
 
 TEST_CASE("the gas alone on 2 and 4 ranks follows one rank to round-off", "[mpi][run][gas]") {
   // scenes/cylinder_crossflow_2d.toml (240 x 160 cells, the cylinder, Re
-  // 100) for 80 gas steps: the grid whole on every rank, its pressure
-  // corrections shared out (docs/parallel.md). Each quantity within 1e-9
+  // 100) for 80 gas steps: the grid divided into slabs, each rank stepping
+  // its own (docs/parallel.md). Each quantity within 1e-9
   // of its vector's largest magnitude over the run: the cylinder's gas
   // force, its torque (against the largest force x the radius, 1 mm), the
   // wake's velocity, pressure and density (hypre's sums in another order:
@@ -125,13 +125,8 @@ TEST_CASE("the gas alone on 2 and 4 ranks follows one rank to round-off", "[mpi]
       {"wake", {"ux", "uy"}, {"ux", "uy"}, 1.0},
       {"wake", {"p"}, {"p"}, 1.0},
       {"wake", {"rho"}, {"rho"}, 1.0}};
-  for (int np : {2, 4}) {
-    const std::string dir = ibdem::test::fresh_dir("mpi_run", "gas_ranks" + std::to_string(np));
-    const auto r = mpirun(np, "run " + scene + " --out " + dir + args);
-    INFO(np << " ranks: " << r.out);
-    REQUIRE(r.code == 0);
-    CHECK(r.out.find(std::to_string(np) + " MPI ranks, the gas alone") != std::string::npos);
-    CHECK(report_value(dir, "gas_steps") == report_value(one, "gas_steps"));
+  // Every group of `dir`'s probes against one rank's.
+  auto compare = [&](const std::string& dir, const std::string& label) {
     for (const Group& g : groups) {
       const auto a = read_csv(one + "/probes/" + g.probe + ".csv"), b = read_csv(dir + "/probes/" + g.probe + ".csv");
       REQUIRE(a.size() == b.size());
@@ -143,11 +138,42 @@ TEST_CASE("the gas alone on 2 and 4 ranks follows one rank to round-off", "[mpi]
         scale = std::max(scale, std::sqrt(m) * g.arm);
         for (const auto& c : g.cols) d = std::max(d, std::abs(num(a[k], c) - num(b[k], c)));
       }
-      std::printf("gas alone, %d ranks, %s %s: largest difference %.2g of the scale\n", np, g.probe,
+      std::printf("gas alone, %s, %s %s: largest difference %.2g of the scale\n", label.c_str(), g.probe,
                   g.cols.front().c_str(), d / scale);
+      INFO(label << ", " << g.probe << " " << g.cols.front());
       CHECK(scale > 0);
       CHECK(d <= 1e-9 * scale);
     }
+    CHECK(slurp(fs::path(dir) / "series.pvd") == slurp(fs::path(one) / "series.pvd"));
+  };
+  for (int np : {2, 4}) {
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", "gas_ranks" + std::to_string(np));
+    const auto r = mpirun(np, "run " + scene + " --out " + dir + args);
+    INFO(np << " ranks: " << r.out);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find(std::to_string(np) + " MPI ranks, the gas alone: the grid divided into slabs") !=
+          std::string::npos);
+    CHECK(report_value(dir, "gas_steps") == report_value(one, "gas_steps"));
+    const double m1 = std::stod(report_value(one, "mass_final")), mn = std::stod(report_value(dir, "mass_final"));
+    CHECK(std::abs(mn - m1) <= 1e-14 * m1);  // the slabs' masses gathered: round-off of the solves
+    compare(dir, std::to_string(np) + " ranks");
+  }
+  // Checkpointed half-way on 2 ranks (the slabs gathered into one file),
+  // continued on 1 and on 4; checkpointed on 1, continued on 2.
+  const std::string half = " --end-time 0.005 --quiet --threads 1 --set output.checkpoint_interval=0.005";
+  for (const auto& [first, then] : std::vector<std::pair<int, int>>{{2, 1}, {2, 4}, {1, 2}}) {
+    const std::string label = std::to_string(first) + " -> " + std::to_string(then) + " ranks";
+    const std::string dir = ibdem::test::fresh_dir("mpi_run", "gas_resume" + std::to_string(first) + std::to_string(then));
+    const auto a = first == 1 ? run_ibdem("run " + scene + " --out " + dir + half)
+                              : mpirun(first, "run " + scene + " --out " + dir + half);
+    INFO(label << ": " << a.out);
+    REQUIRE(a.code == 0);
+    const std::string rest =
+        "run " + scene + " --out " + dir + " --resume" + args + " --set output.checkpoint_interval=0.005";
+    const auto b = then == 1 ? run_ibdem(rest) : mpirun(then, rest);
+    INFO(b.out);
+    REQUIRE(b.code == 0);
+    compare(dir, label);
   }
 }
 
@@ -312,6 +338,8 @@ void continued_on_ranks(const std::string& scene, const std::string& tag, double
     }
     UNSCOPED_INFO(name << " ranks: largest position difference " << dx << " m to " << moved_until << " s, " << dx_late
                        << " m after");
+    std::printf("%s ranks: largest position difference %.2g m to %g s, %.2g m after\n", name.c_str(), dx, moved_until,
+                dx_late);
     CHECK(dx < 1e-9);
     for (const ProbeColumns& pr : probes) {
       const auto a = read_csv(one + "/probes/" + pr.file + ".csv"), b = read_csv(dir + "/probes/" + pr.file + ".csv");
@@ -327,6 +355,8 @@ void continued_on_ranks(const std::string& scene, const std::string& tag, double
         }
         UNSCOPED_INFO(name << " ranks: " << pr.file << " " << col << " " << early << " of its largest to " << until
                            << " s, " << late << " after");
+        std::printf("%s ranks: %s %s %.2g of its largest to %g s, %.2g after\n", name.c_str(), pr.file, col, early,
+                    until, late);
         CHECK(scale > 0);
         CHECK(early <= 1e-9);
       }

@@ -18,6 +18,7 @@
 #include "ibdem/dem/checkpoint_pieces.hpp"
 #include "ibdem/dem/dem_solver.hpp"
 #include "ibdem/gas/gas_solver.hpp"
+#include "ibdem/parallel/gas_halo.hpp"
 #include "ibdem/ibm/immersed_boundary.hpp"
 #include "ibdem/ibm/rigid_body.hpp"
 #include "ibdem/parallel/slab_split.hpp"
@@ -132,6 +133,15 @@ class Simulation {
   const DemSolver<D>& dem() const { return *dem_; }
   GasSolver<D>* gas() { return gas_ ? gas_.get() : nullptr; }
   const GasSolver<D>* gas() const { return gas_ ? gas_.get() : nullptr; }
+  // The gas as the outputs read it (probes, frames, checkpoints, report):
+  // gas() itself, or with the grid divided between the ranks (the gas
+  // alone on several ranks) the whole grid gathered on rank 0 by gather().
+  const GasSolver<D>* gas_view() const { return gas_out_ ? gas_out_.get() : gas(); }
+  // The bodies' solid fraction at the cell centres on gas_view()'s grid (frames).
+  const std::vector<double>* cell_alpha_view() const {
+    if (!ibm_) return nullptr;
+    return gas_out_ ? &cell_alpha_out_ : &ibm_->cell_alpha();
+  }
   GasParticleCoupling<D>* coupling() { return coupling_ ? coupling_.get() : nullptr; }
   const GasParticleCoupling<D>* coupling() const { return coupling_ ? coupling_.get() : nullptr; }
   std::vector<RigidBody<D>>& bodies() { return bodies_; }
@@ -167,6 +177,14 @@ class Simulation {
 
   std::unique_ptr<DemSolver<D>> dem_;
   std::unique_ptr<GasSolver<D>> gas_;
+  // The gas alone on several ranks: each rank steps its slab of the grid
+  // (gas_halo_); rank 0 holds the whole grid's fields for the outputs.
+  std::shared_ptr<GasHalo<D>> gas_halo_;
+  std::unique_ptr<GasSolver<D>> gas_out_;
+  std::vector<double> cell_alpha_out_;
+  // The bodies' gas force and torque summed over the slabs (rank 0 sums,
+  // then broadcasts: every rank moves a free body alike).
+  void sum_body_gas_forces();
   std::unique_ptr<GasParticleCoupling<D>> coupling_;
   std::vector<RigidBody<D>> bodies_;
   std::unique_ptr<ImmersedBoundary<D>> ibm_;

@@ -25,6 +25,7 @@
 #include <mpi.h>
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "ibdem/coupling/coupling_at_bodies.hpp"
@@ -78,8 +79,14 @@ class GasParticleCoupling {
     alpha_faces_ = alpha_faces;
   }
 
-  // The ranks whose particles share this grid (MPI_COMM_NULL: one).
+  // The ranks whose particles share this grid (MPI_COMM_NULL: one), the
+  // grid whole on each: the spread fields are summed over them.
   void set_ranks(MPI_Comm comm) { comm_ = comm; }
+  // The grid divided between the ranks (the coupling made on this rank's
+  // slab, GasGrid::part): what the hat weights spread beyond a cut is
+  // handed to its owner, and the ghost planes are filled for the
+  // interpolation; the counts of floored cells are summed over the ranks.
+  void set_slab(std::shared_ptr<const GasGhostExchange<D>> slab) { slab_ = std::move(slab); }
 
   // Cells where eps_e fell below the floor (heavily overlapping particles or
   // cells smaller than particles): counted, and held at the floor.
@@ -111,6 +118,10 @@ class GasParticleCoupling {
   std::size_t floored_ = 0, real_floored_ = 0, max_floored_ = 0, max_real_floored_ = 0;
   double min_raw_ = 1;
   MPI_Comm comm_ = MPI_COMM_NULL;
+  std::shared_ptr<const GasGhostExchange<D>> slab_;
+  // Spread values: summed over the ranks (whole grids), or handed to the
+  // owner of the cells beyond a cut and filled back (a divided grid).
+  void combine(std::vector<double>& f) const;
 };
 
 }  // namespace ibdem

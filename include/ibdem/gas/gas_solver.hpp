@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "ibdem/gas/boundary.hpp"
+#include "ibdem/gas/ghost_exchange.hpp"
 #include "ibdem/gas/grid.hpp"
 #include "ibdem/gas/struct_system.hpp"
 #include "ibdem/util/state_archive.hpp"
@@ -109,6 +110,32 @@ class GasSolver {
   // `bodies`: immersed bodies will take part (their inputs, the virtual
   // force and the fluid velocity u_f of Eq. 16 are kept).
   GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies = false);
+  // On a rank's slab of a grid divided between MPI ranks (issue 19): the
+  // fields live on slab->local() (storage indices of the slab, its ghost
+  // planes beyond a cut filled from the neighbour after every update),
+  // the boundaries are the domain's, applied only where the slab meets
+  // the domain's faces, the sums and largest values of a step are taken
+  // over all ranks (settings.linear_ranks.comm, with the same cuts), and
+  // the linear systems take this rank's rows alone. The inputs of step()
+  // must hold their values in the slab's ghost planes too. Every rank
+  // calls every member (they are collective) but the field accessors.
+  GasSolver(std::shared_ptr<const GasGhostExchange<D>> slab, GasSettings settings,
+            std::array<GasBoundary, 2 * D> bc, bool bodies = false);
+  // The whole grid's fields on the rank that writes the outputs of a
+  // divided solver (frames, probes, checkpoints), without linear systems:
+  // gather_to() fills it, step() it cannot take.
+  static GasSolver output_mirror(GasGrid<D> whole, GasSettings settings, std::array<GasBoundary, 2 * D> bc,
+                                 bool bodies);
+  // Divided (collective): every field of a checkpoint or an output, the
+  // warm start and the last step's figures onto `whole` on rank 0 (null on
+  // the others). Undivided: a copy of the fields into `whole`.
+  // `all` false: only the fields the outputs read (probes and frames:
+  // pressure, density, void fraction, mass, the face velocities, fluxes,
+  // pressure gradient, stress divergence, f' and u_f).
+  void gather_to(GasSolver* whole, bool all = true) const;
+  // This slab's part of a whole grid's state (a checkpoint read into a
+  // whole grid's solver on this rank), in place of load_state().
+  void take_part(const GasSolver& whole);
   ~GasSolver();
   GasSolver(GasSolver&&) noexcept;
   GasSolver& operator=(GasSolver&&) noexcept;
@@ -130,7 +157,8 @@ class GasSolver {
   // convective CFL number above 1.
   const GasStepStats& step(const GasStepInput<D>& in);
 
-  const GasGrid<D>& grid() const { return g_; }
+  const GasGrid<D>& grid() const { return g_; }  // the slab's, divided
+  bool divided() const { return slab_ != nullptr; }
   const GasSettings& settings() const { return s_; }
   const std::array<GasBoundary, 2 * D>& boundaries() const { return bc_; }
   double dt() const { return s_.dt; }
@@ -156,7 +184,7 @@ class GasSolver {
   void save_state(StateWriter& w) const;
   void load_state(const StateReader& r);
 
-  double total_mass() const;               // sum eps_e rho V_cell, kg
+  double total_mass() const;               // sum eps_e rho V_cell, kg (all ranks)
   double drive_gradient() const { return drive_dpdx_; }  // Pa/m along the drive axis
   std::uint64_t steps() const { return steps_; }
   const GasStepStats& last() const { return stats_; }
@@ -166,6 +194,8 @@ class GasSolver {
   const GasTimings& timings() const { return tm_; }
 
  private:
+  GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBoundary, 2 * D> bc, bool bodies,
+            std::shared_ptr<const GasGhostExchange<D>> slab, bool systems = true);
   // Eq. 22 without the particle force (the coupling gives B and S):
   // convection (TVD, van Leer), eps_e div tau, eps_e rho g, at solved faces.
   void momentum_terms();
@@ -187,15 +217,36 @@ class GasSolver {
   double ramp_fraction(double ramp_time) const;
   double boundary_pressure(const GasBoundary& bc) const;
   void fill_velocity_ghosts(std::array<std::vector<double>, D>& u) const;
+  // A face field's ghost planes from the interior: wrapped along periodic
+  // axes, from the neighbour beyond a cut; beyond a wall left as they are.
+  void wrap_ghost_planes(std::vector<double>& f) const;
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
   void update_drive();
   void check_finite() const;
   [[noreturn]] void report_divergence() const;
+  // Divided grids: the slab's edges along each axis that are cuts (the
+  // ghost planes come from a neighbour), and the domain's cells.
+  bool cut(int a, int side) const { return side == 0 ? cut_lo_[a] : cut_hi_[a]; }
+  bool wraps(int a) const { return g_.periodic[a] && !cut_lo_[a]; }  // periodic within this slab
+  int domain_index(int a, int i) const { return i + g_.first[a]; }
+  void fill_slab(std::vector<double>& f) const {
+    if (slab_) slab_->fill(f);
+  }
+  // Sums and largest values over the ranks (this rank's alone when undivided).
+  void sum_ranks(double* v, int n) const;
+  double max_ranks(double v) const;
+  // The rank holding the largest of v (the lowest on a tie; 0 undivided).
+  int rank_of_max(double v) const;
+  void make_solved_faces();
   // Every field a checkpoint carries, with its name (gas_state.cpp).
   template <typename Self, typename F>
   static void for_each_state_field(Self& self, F&& f);
 
   GasGrid<D> g_;
+  std::shared_ptr<const GasGhostExchange<D>> slab_;  // null: the whole grid
+  std::array<int, D> nd_{};                          // the domain's cells per axis
+  std::array<bool, D> cut_lo_{}, cut_hi_{};
+  double domain_cells_ = 0;
   GasSettings s_;
   std::array<GasBoundary, 2 * D> bc_;
   double k_ = 0, rho0_ = 0;
@@ -254,7 +305,8 @@ class GasSolver {
   struct ViscousSystem {
     std::unique_ptr<StructSystem<D>> sys;
     std::vector<std::size_t> faces;
-    std::vector<long> neighbor;
+    std::vector<long> neighbor;  // -2: across a cut (read from ustar)
+    std::vector<double> ustar;   // divided: u* on the slab's faces, filled beyond the cuts
     std::vector<double> coef, rhs, u, diag_v, rhs_bc;
   };
   std::array<ViscousSystem, D> visc_;

@@ -24,6 +24,7 @@ struct GasGrid {
   // positions are computed from the domain's indices, the same bits as
   // on one rank.
   std::array<int, D> first{};
+  std::array<int, D> domain{};  // the domain's cells per axis (n for a whole grid)
   std::array<bool, D> periodic{};
   double depth = 1;               // 2-D slab depth, m (1 in 3-D)
 
@@ -35,7 +36,7 @@ struct GasGrid {
   GasGrid() = default;
   GasGrid(std::array<int, D> n_, std::array<double, D> lo, std::array<double, D> hi, std::array<bool, D> per,
           double depth_)
-      : n(n_), lower(lo), periodic(per), depth(D == 2 ? depth_ : 1.0) {
+      : n(n_), domain(n_), lower(lo), periodic(per), depth(D == 2 ? depth_ : 1.0) {
     total = 1;
     cells = 1;
     for (int a = 0; a < D; ++a) {

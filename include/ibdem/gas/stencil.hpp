@@ -38,16 +38,21 @@ Stencil<D> grid_stencil(const GasGrid<D>& g, const Vec<D>& x, int face_axis = -1
     const double s = (x[b] - g.lower[b]) / g.h[b] - (b == face_axis ? 0.0 : 0.5);
     const double j0 = std::floor(s);
     const double t = s - j0;
-    const int n = g.n[b];
+    // Domain indices, folded or wrapped over the domain; then the grid's own
+    // (a rank's slab of a divided grid, GasGrid::part: a point beyond a cut
+    // lands in the slab's ghost planes, whose owner gets it back).
+    const int n = g.domain[b];
+    const bool whole = g.n[b] == n;
     for (int k = 0; k < 2; ++k) {
       int jj = static_cast<int>(j0) + k;
-      if (g.periodic[b])
-        jj = ((jj % n) + n) % n;
-      else if (b == face_axis)
+      if (g.periodic[b]) {
+        if (whole) jj = ((jj % n) + n) % n;
+      } else if (b == face_axis) {
         jj = std::clamp(jj, 1, n - 1);  // the interior (solved) faces
-      else
+      } else {
         jj = std::clamp(jj, 0, n - 1);
-      j[b][k] = jj;
+      }
+      j[b][k] = jj - g.first[b];
       w[b][k] = k ? t : 1 - t;
     }
   }

@@ -65,13 +65,17 @@ struct StructBox {
 // grid index along `axis` lies in [first[r], first[r + 1]) (grid indices,
 // as StructBox's lo and hi; a rank whose share misses the box solves
 // nothing). Every rank passes the whole box's rows and receives the whole
-// solution, the same bits on every rank. Empty `first`: one process solves
-// the whole box (MPI_COMM_SELF). Only "multigrid" is divided; "bicgstab"
-// solves the whole box on every rank.
+// solution, the same bits on every rank; with `local_rows` (a gas grid
+// divided into slabs, gas/ghost_exchange.hpp) each rank passes and receives
+// only its share's rows, in its share's box order. Empty `first`: one
+// process solves the whole box (MPI_COMM_SELF). Only "multigrid" is
+// divided; "bicgstab" solves the whole box on every rank (and refuses
+// local rows).
 struct SystemRanks {
   MPI_Comm comm = MPI_COMM_SELF;
   int axis = 0;
   std::vector<int> first;  // ranks + 1 grid indices along axis
+  bool local_rows = false;
   bool divided() const { return first.size() > 2; }
 };
 

@@ -16,13 +16,14 @@
 
 #include <vector>
 
+#include "ibdem/gas/ghost_exchange.hpp"
 #include "ibdem/gas/grid.hpp"
 #include "ibdem/gas/struct_system.hpp"
 
 namespace ibdem {
 
 template <int D>
-class GasHalo {
+class GasHalo final : public GasGhostExchange<D> {
  public:
   // `whole`: the domain's grid; `ranks`: the communicator, the axis and
   // ranks + 1 cell indices (ranks.first). Each share must hold at least
@@ -30,29 +31,31 @@ class GasHalo {
   // InputError naming the share otherwise.
   GasHalo(const GasGrid<D>& whole, SystemRanks ranks);
 
-  const GasGrid<D>& local() const { return local_; }
-  const GasGrid<D>& whole() const { return whole_; }
-  int axis() const { return ranks_.axis; }
-  bool divided() const { return ranks_.divided(); }
+  const GasGrid<D>& local() const override { return local_; }
+  const GasGrid<D>& whole() const override { return whole_; }
+  int axis() const override { return ranks_.axis; }
+  bool divided() const override { return ranks_.divided(); }
+  const SystemRanks& ranks() const { return ranks_; }
   // Whether the ghost layers below / above this rank's cells come from a
   // neighbouring rank (false at a non-periodic domain end, and undivided).
-  bool cut_below() const { return below_ != MPI_PROC_NULL; }
-  bool cut_above() const { return above_ != MPI_PROC_NULL; }
+  bool cut_below() const override { return below_ != MPI_PROC_NULL; }
+  bool cut_above() const override { return above_ != MPI_PROC_NULL; }
 
   // Fills the kGhost planes beyond each cut of a field on local() from the
   // neighbour's interior planes (whole extent of the other axes, their
   // ghosts included). Undivided: nothing (the solver's periodic fill).
-  void fill(std::vector<double>& f) const;
+  void fill(std::vector<double>& f) const override;
   // Adds the kGhost planes beyond each cut to the neighbour's interior
   // planes they lie on, then zeroes them (fill() again to read them).
-  void add_back(std::vector<double>& f) const;
+  void add_back(std::vector<double>& f) const override;
+  MPI_Comm comm() const override { return ranks_.comm; }
 
   // This rank's part of a field on whole() (its planes and the kGhost
   // beyond them, as fill() would give them).
-  std::vector<double> part(const std::vector<double>& whole_field) const;
+  std::vector<double> part(const std::vector<double>& whole_field) const override;
   // The field on whole() on rank `root`, from every rank's interior planes
   // (and the end ranks' planes beyond the domain's ends); empty elsewhere.
-  std::vector<double> gather(const std::vector<double>& f, int root = 0) const;
+  std::vector<double> gather(const std::vector<double>& f, int root = 0) const override;
 
  private:
   GasGrid<D> whole_, local_;
