@@ -74,11 +74,14 @@ GasSolver<D>::GasSolver(GasGrid<D> grid, GasSettings settings, std::array<GasBou
     box.periodic[a] = g_.periodic[a];
   }
   const std::size_t N = cells_.size();
+  pwarm_.assign(N, 0.0);
+  if (!systems) {  // an output mirror: the state's fields, not a step's scratch
+    for (auto* f : {&zero_, &dp_, &dp0_}) std::vector<double>().swap(*f);
+    return;
+  }
   pcoef_.assign(N * StructSystem<D>::kSlots, 0.0);
   prhs_.assign(N, 0.0);
   psol_.assign(N, 0.0);
-  pwarm_.assign(N, 0.0);
-  if (!systems) return;  // an output mirror
   psys_ = make_struct_system<D>(s_.linear_solver, box, s_.threads, SystemKind::General, s_.linear_ranks);
   if (s_.implicit_viscous) make_viscous_systems();
 }
