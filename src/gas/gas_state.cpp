@@ -72,6 +72,11 @@ void GasSolver<D>::load_state(const StateReader& r) {
   stats_.max_cfl = st[3];
   r.array("gas/linear_warm_start", pwarm_, cells_.size());
   initialized_ = true;
+  for (int a = 0; a < D; ++a) {  // a checkpoint before 2026-12-25 left these ghost planes unwrapped
+    wrap_ghost_planes(gradp_[a]);
+    wrap_ghost_planes(divtau_[a]);
+    if (ibm) wrap_ghost_planes(uf_[a]);
+  }
 }
 
 template <int D>
@@ -126,6 +131,21 @@ void GasSolver<D>::take_part(const GasSolver& whole) {
   steps_ = whole.steps_;
   stats_ = whole.stats_;
   initialized_ = whole.initialized_;
+  // The planes beyond a cut from the neighbour's interior, whatever the
+  // whole grid held in its own ghosts there (a checkpoint of ibdem before
+  // 2026-12-25 leaves u_f, grad p and div tau unwrapped beyond a periodic
+  // end: a particle beside the seam would read zeros). Collective.
+  static const char* const kFilled[] = {"pressure", "density", "void_fraction", "void_fraction_old",
+                                        "pressure_star", "velocity", "mass_flux", "mass_flux_old"};
+  for_each_state_field(*this, [&](const std::string& name, std::vector<double>& f, bool) {
+    const std::string last = name.substr(name.rfind('/') + 1);  // the fields a step fills beyond a cut
+    if (!f.empty() && std::find(std::begin(kFilled), std::end(kFilled), last) != std::end(kFilled)) fill_slab(f);
+  });
+  for (int a = 0; a < D; ++a) {
+    wrap_ghost_planes(gradp_[a]);
+    wrap_ghost_planes(divtau_[a]);
+    if (bodies_) wrap_ghost_planes(uf_[a]);
+  }
 }
 
 template void GasSolver<2>::gather_to(GasSolver<2>*, bool) const;

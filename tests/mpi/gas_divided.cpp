@@ -25,7 +25,10 @@
 //
 // Then the slabs' state is gathered onto an output mirror of the whole
 // grid (frames, checkpoints) and compared, every slab takes its part of
-// the whole grid's state (a resume) and both step once more.
+// the whole grid's state read from a checkpoint in memory whose ghost
+// planes of grad p, div tau and u_f are zeroed, as ibdem wrote them before
+// 2026-12-25 (a resume of an old checkpoint), and both step once more: a
+// particle beside a periodic seam would have read zeros there.
 //
 // Tolerance: 1e-10 of each field's largest value, 10 times tighter than
 // the 1e-9 issue 19 asks. The two runs differ only in the order of the
@@ -38,7 +41,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "ibdem/gas/gas_solver.hpp"
@@ -149,6 +154,35 @@ Inputs<D> inputs(const GasGrid<D>& whole, const GasGrid<D>& g) {
   return in;
 }
 
+// A checkpoint in memory (the gas's save_state / load_state only).
+class MemoryState final : public StateWriter, public StateReader {
+ public:
+  std::map<std::string, std::vector<double>> d;
+  std::map<std::string, std::vector<std::int64_t>> i;
+  void write(const std::string& n, const std::vector<double>& v, std::size_t) override { d[n] = v; }
+  void write(const std::string& n, const std::vector<std::int64_t>& v, std::size_t) override { i[n] = v; }
+  void write_text(const std::string&, const std::string&) override {}
+  void begin_rows(const std::string&, char, std::size_t, std::size_t) override { throw std::logic_error("rows"); }
+  void put_rows(const std::string&, const double*, std::size_t) override {}
+  void put_rows(const std::string&, const std::int64_t*, std::size_t) override {}
+  void end_rows(const std::string&) override {}
+  std::vector<double> read_doubles(const std::string& n, std::size_t) const override { return d.at(n); }
+  std::vector<std::int64_t> read_integers(const std::string& n) const override { return i.at(n); }
+  std::string read_text(const std::string&) const override { return {}; }
+  bool has(const std::string& n) const override { return d.count(n) || i.count(n); }
+  [[noreturn]] void fail(const std::string& what) const override { throw InputError("memory: " + what); }
+  std::size_t rows(const std::string& n) const override { return d.count(n) ? d.at(n).size() : i.at(n).size(); }
+  std::vector<double> read_double_rows(const std::string& n, std::size_t, std::size_t f, std::size_t k) const override {
+    const auto& v = d.at(n);
+    return {v.begin() + static_cast<std::ptrdiff_t>(f), v.begin() + static_cast<std::ptrdiff_t>(f + k)};
+  }
+  std::vector<std::int64_t> read_integer_rows(const std::string& n, std::size_t, std::size_t f,
+                                              std::size_t k) const override {
+    const auto& v = i.at(n);
+    return {v.begin() + static_cast<std::ptrdiff_t>(f), v.begin() + static_cast<std::ptrdiff_t>(f + k)};
+  }
+};
+
 template <int D>
 void run_case(const Case& cs, const GasGrid<D>& whole, std::array<GasBoundary, 2 * D> bc, int steps) {
   const int ranks = world_size();
@@ -160,6 +194,7 @@ void run_case(const Case& cs, const GasGrid<D>& whole, std::array<GasBoundary, 2
   s.gravity[D - 1] = -9.81;
   s.vertical_axis = D - 1;
   s.implicit_viscous = cs.implicit;
+  s.interstitial_at_bodies = cs.body;  // Eq. 16's u_f beside the body, as scenes with particles and bodies have it
   s.tolerance = 1e-9;
   s.max_iterations = 60;
   if (cs.drive) {
@@ -198,7 +233,37 @@ void run_case(const Case& cs, const GasGrid<D>& whole, std::array<GasBoundary, 2
         CHECK(dp <= 1e-14);
         CHECK(du <= kTol * umax);
       }
-      div.take_part(one);
+      // As a checkpoint of ibdem before 2026-12-25 left them: the ghost
+      // planes of grad p, div tau and u_f zero (never wrapped); what the
+      // particles read beside a periodic seam must come back from the
+      // interior when the state is read and parted.
+      MemoryState ck;
+      one.save_state(ck);
+      for (const char* f : {"pressure_gradient", "stress_divergence", "fluid_velocity"})
+        for (int a = 0; a < D; ++a) {
+          auto& v = ck.d.at(std::string("gas/faces_") + "xyz"[a] + "/" + f);
+          if (v.empty()) continue;
+          for (std::size_t k = 0; k < whole.total; ++k) {
+            const auto c = whole.coords(k);
+            for (int b = 0; b < D; ++b)  // the planes a periodic axis would wrap (face n included)
+              if (whole.periodic[b] && (c[b] < 0 || c[b] >= whole.n[b])) v[k] = 0;
+          }
+        }
+      GasSolver<D> read = GasSolver<D>::output_mirror(whole, s, bc, cs.body);
+      read.load_state(ck);
+      div.take_part(read);
+      if (cs.body && whole.periodic[cs.axis]) {  // u_f just beyond the seam: the other end's faces
+        double worst = 0;
+        for (int a = 0; a < D; ++a)
+          for (std::size_t k = 0; k < whole.total; ++k) {
+            const auto c = whole.coords(k);
+            if (c[cs.axis] != -1) continue;
+            auto w = c;
+            w[cs.axis] += whole.n[cs.axis];
+            worst = std::max(worst, std::abs(read.fluid_velocity(a)[k] - one.fluid_velocity(a)[whole.index(w)]));
+          }
+        CHECK(worst == 0);
+      }
     }
     const auto st1 = one.step(in_one.in(cs.body));
     const int it1 = st1.iterations;
