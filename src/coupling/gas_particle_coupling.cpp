@@ -39,15 +39,24 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   const bool fluid = fluid_part_ && alpha_;  // the weights kept out of solid (issue 21)
   if (fluid && !alpha_faces_) throw std::logic_error("GasParticleCoupling: the fluid part needs the faces' alpha too");
   std::vector<double> vp(g_.total, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (slab_) {  // the stencil must stay within the slab's ghost planes
-      const int ax = slab_->axis();
+  if (slab_) {  // every stencil within the slab's ghost planes; decided on all ranks alike
+    const int ax = slab_->axis();
+    std::size_t bad = n;
+    for (std::size_t i = 0; i < n && bad == n; ++i) {
       const double at = (p.x[i][ax] - g_.lower[ax]) / g_.h[ax] - g_.first[ax];
-      if (!(at >= -1.5 && at <= g_.n[ax] + 1.5))
-        throw RunError("particle id " + std::to_string(p.id[i]) + " lies " + std::to_string(at) +
-                       " cells from its rank's gas slab of " + std::to_string(g_.n[ax]) +
-                       " cells, beyond its ghost planes (a particle that left its slab between rebuilds?)");
+      if (!(at >= -1.5 && at <= g_.n[ax] + 1.5)) bad = i;
     }
+    int any = bad < n;
+    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, slab_->comm());
+    if (any) {
+      if (bad == n) throw RunError("a particle on another rank left the gas slab's ghost planes");
+      const double at = (p.x[bad][ax] - g_.lower[ax]) / g_.h[ax] - g_.first[ax];
+      throw RunError("particle id " + std::to_string(p.id[bad]) + " lies " + std::to_string(at) +
+                     " cells from the start of its rank's gas slab of " + std::to_string(g_.n[ax]) +
+                     " cells, beyond its ghost planes (a particle that left its slab between rebuilds?)");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
     cell_w_[i] = grid_stencil(g_, p.x[i]);
     for (int a = 0; a < D; ++a) face_w_[i][a] = grid_stencil(g_, p.x[i], a);
     if (fluid) {
