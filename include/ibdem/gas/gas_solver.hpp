@@ -287,7 +287,6 @@ class GasSolver {
   std::array<std::vector<double>, D> u_, G_, Gn_, H_, fprime_, uf_, gradp_, divtau_, dfac_;
   std::array<std::vector<std::size_t>, D> solved_;
   std::vector<std::size_t> cells_;
-  std::vector<int> ordinal_;  // storage index -> unknown number (periodic images too), -1 outside
   double drive_dpdx_ = 0;
   bool initialized_ = false;
   std::uint64_t steps_ = 0;
