@@ -365,15 +365,12 @@ void Simulation<D>::sum_body_gas_forces() {
     const double* w = reinterpret_cast<const double*>(&b.gas_torque);
     v.insert(v.end(), w, w + kSpin);
   }
-  std::vector<double> sum(v.size());
-  const MPI_Comm comm = solver_comm();
-  MPI_Reduce(v.data(), sum.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM, 0, comm);
-  MPI_Bcast(sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, 0, comm);
+  sum_everywhere(solver_comm(), v);  // rank 0 sums, then broadcasts
   std::size_t k = 0;
   for (auto& b : bodies_) {
-    for (int a = 0; a < D; ++a) b.gas_force[a] = sum[k++];
+    for (int a = 0; a < D; ++a) b.gas_force[a] = v[k++];
     double* w = reinterpret_cast<double*>(&b.gas_torque);
-    for (int c = 0; c < kSpin; ++c) w[c] = sum[k++];
+    for (int c = 0; c < kSpin; ++c) w[c] = v[k++];
   }
 }
 

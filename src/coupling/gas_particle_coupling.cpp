@@ -96,12 +96,11 @@ const std::vector<double>& GasParticleCoupling<D>::void_fraction(const Particles
   if (slab_) {
     slab_->fill(eps_);  // for the interpolation (deposit_drag) beside a cut
     if (fluid) slab_->fill(eps_real_);
-    double c[3] = {static_cast<double>(floored_), static_cast<double>(real_floored_), -min_raw_};
-    MPI_Allreduce(MPI_IN_PLACE, c, 2, MPI_DOUBLE, MPI_SUM, slab_->comm());
-    MPI_Allreduce(MPI_IN_PLACE, c + 2, 1, MPI_DOUBLE, MPI_MAX, slab_->comm());
+    std::vector<double> c = {static_cast<double>(floored_), static_cast<double>(real_floored_)};
+    sum_everywhere(slab_->comm(), c);
     floored_ = static_cast<std::size_t>(c[0]);
     real_floored_ = static_cast<std::size_t>(c[1]);
-    min_raw_ = -c[2];
+    MPI_Allreduce(MPI_IN_PLACE, &min_raw_, 1, MPI_DOUBLE, MPI_MIN, slab_->comm());
   }
   max_floored_ = std::max(max_floored_, floored_);
   if (fluid) max_real_floored_ = std::max(max_real_floored_, real_floored_);
@@ -139,9 +138,9 @@ void GasParticleCoupling<D>::deposit_drag(const Particles<D>& p, std::size_t own
     for (std::size_t c : cells_)
       if (eps_real_[c] < eps_floor_) ++real_floored_;
     if (slab_) {
-      double c = static_cast<double>(real_floored_);
-      MPI_Allreduce(MPI_IN_PLACE, &c, 1, MPI_DOUBLE, MPI_SUM, slab_->comm());
-      real_floored_ = static_cast<std::size_t>(c);
+      std::vector<double> c = {static_cast<double>(real_floored_)};
+      sum_everywhere(slab_->comm(), c);
+      real_floored_ = static_cast<std::size_t>(c[0]);
     }
     max_real_floored_ = std::max(max_real_floored_, real_floored_);
     for (double& e : eps_real_) e = std::clamp(e, eps_floor_, 1.0);

@@ -276,6 +276,15 @@ void GasSolver<D>::wrap_ghost_planes(std::vector<double>& f) const {
 }
 
 template <int D>
+void GasSolver<D>::wrap_particle_fields() {
+  for (int a = 0; a < D; ++a) {
+    wrap_ghost_planes(gradp_[a]);
+    wrap_ghost_planes(divtau_[a]);
+    if (bodies_) wrap_ghost_planes(uf_[a]);
+  }
+}
+
+template <int D>
 void GasSolver<D>::rescale_blend() {
   rescale_ = false;
   if (!bodies_ || !s_.implicit_viscous) return;
@@ -601,14 +610,7 @@ void GasSolver<D>::finish_step(bool advance_mass) {
     const double drive = a == s_.drive_axis ? drive_dpdx_ : 0.0;
     for (std::size_t f : solved_[a]) gradp_[a][f] = (p_[f] - p_[f - sa]) / g_.h[a] + drive;
   }
-  // What the particles read at their stencils' corners (Eq. 3: u_f, grad
-  // p, div tau) in the ghost planes too: wrapped along a periodic axis,
-  // from the neighbour beyond a cut.
-  for (int a = 0; a < D; ++a) {
-    wrap_ghost_planes(gradp_[a]);
-    wrap_ghost_planes(divtau_[a]);
-    if (bodies_) wrap_ghost_planes(uf_[a]);
-  }
+  wrap_particle_fields();
   // Convective CFL number of the explicit terms.
   double worst = 0;
   std::size_t where = cells_[0];

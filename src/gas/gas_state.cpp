@@ -72,30 +72,36 @@ void GasSolver<D>::load_state(const StateReader& r) {
   stats_.max_cfl = st[3];
   r.array("gas/linear_warm_start", pwarm_, cells_.size());
   initialized_ = true;
-  for (int a = 0; a < D; ++a) {  // a checkpoint before 2026-12-25 left these ghost planes unwrapped
-    wrap_ghost_planes(gradp_[a]);
-    wrap_ghost_planes(divtau_[a]);
-    if (ibm) wrap_ghost_planes(uf_[a]);
-  }
+  wrap_particle_fields();  // a checkpoint before 2026-12-25 left these ghost planes unwrapped
 }
+
+namespace {
+
+// Whether a state field's name ends in one of `last` (its part after the last '/').
+template <std::size_t N>
+bool named(const std::string& name, const char* const (&last)[N]) {
+  const std::string l = name.substr(name.rfind('/') + 1);
+  return std::find(std::begin(last), std::end(last), l) != std::end(last);
+}
+
+// What probes and frames read; what a step fills beyond a cut.
+constexpr const char* kOutput[] = {"pressure",  "density",           "void_fraction",     "mass",
+                                   "velocity",  "mass_flux",         "pressure_gradient", "stress_divergence",
+                                   "virtual_force", "fluid_velocity"};
+constexpr const char* kFilled[] = {"pressure",      "density",  "void_fraction", "void_fraction_old",
+                                   "pressure_star", "velocity", "mass_flux",     "mass_flux_old"};
+
+}  // namespace
 
 template <int D>
 void GasSolver<D>::gather_to(GasSolver* whole, bool all) const {
-  // What probes and frames read, by the last part of the field's name.
-  auto read_by_outputs = [](const std::string& name) {
-    static const char* const kOutput[] = {"pressure",          "density",           "void_fraction", "mass",
-                                          "velocity",          "mass_flux",         "pressure_gradient",
-                                          "stress_divergence", "virtual_force",     "fluid_velocity"};
-    const std::string last = name.substr(name.rfind('/') + 1);
-    return std::find(std::begin(kOutput), std::end(kOutput), last) != std::end(kOutput);
-  };
   std::vector<std::vector<double>*> into;
   if (whole)
     for_each_state_field(*whole, [&](const std::string&, std::vector<double>& f, bool) { into.push_back(&f); });
   std::size_t k = 0;
   for_each_state_field(*this, [&](const std::string& name, const std::vector<double>& f, bool) {
     const std::size_t at = k++;
-    if (!all && !read_by_outputs(name)) return;  // the same on every rank: the names are
+    if (!all && !named(name, kOutput)) return;  // the same on every rank: the names are
     std::vector<double> g = f.empty() ? f : slab_ ? slab_->gather(f) : f;  // a body field without bodies: empty
     if (whole) *into[at] = std::move(g);
   });
@@ -135,17 +141,10 @@ void GasSolver<D>::take_part(const GasSolver& whole) {
   // whole grid held in its own ghosts there (a checkpoint of ibdem before
   // 2026-12-25 leaves u_f, grad p and div tau unwrapped beyond a periodic
   // end: a particle beside the seam would read zeros). Collective.
-  static const char* const kFilled[] = {"pressure", "density", "void_fraction", "void_fraction_old",
-                                        "pressure_star", "velocity", "mass_flux", "mass_flux_old"};
   for_each_state_field(*this, [&](const std::string& name, std::vector<double>& f, bool) {
-    const std::string last = name.substr(name.rfind('/') + 1);  // the fields a step fills beyond a cut
-    if (!f.empty() && std::find(std::begin(kFilled), std::end(kFilled), last) != std::end(kFilled)) fill_slab(f);
+    if (!f.empty() && named(name, kFilled)) fill_slab(f);
   });
-  for (int a = 0; a < D; ++a) {
-    wrap_ghost_planes(gradp_[a]);
-    wrap_ghost_planes(divtau_[a]);
-    if (bodies_) wrap_ghost_planes(uf_[a]);
-  }
+  wrap_particle_fields();
 }
 
 template void GasSolver<2>::gather_to(GasSolver<2>*, bool) const;

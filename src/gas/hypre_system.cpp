@@ -67,9 +67,12 @@ class HypreSystem final : public StructSystem<D> {
     HYPRE_StructVectorCreate(comm, grid_, &x_);
     HYPRE_StructVectorInitialize(b_);
     HYPRE_StructVectorInitialize(x_);
-    if (local_) {
+    if (local_) {  // for b - A x over the ranks
       HYPRE_StructVectorCreate(comm, grid_, &r_);
       HYPRE_StructVectorInitialize(r_);
+      HYPRE_StructVectorCreate(comm, grid_, &ax_);
+      HYPRE_StructVectorInitialize(ax_);
+      HYPRE_StructVectorAssemble(ax_);
     }
   }
 
@@ -197,53 +200,45 @@ class HypreSystem final : public StructSystem<D> {
   long check_local(const std::vector<double>& a, const std::vector<double>& b, std::vector<double>& x,
                    double rel_tol, double abs_tol) {
     std::vector<double> guess = x;
-    const double r0 = norm_of_residual(guess);
+    const double r0 = norm_of_residual(b, guess);
     if (!empty_) check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data()), "solution");
-    const double r1 = norm_of_residual(x);
+    const double r1 = norm_of_residual(b, x);
     if (r1 <= std::max(r0, abs_tol)) return 0;
     if (!fallback_) fallback_ = make_eigen_system<D>(box_, threads_);
     ++fallbacks_;
-    const std::vector<double> wa = whole_of(a, StructSystem<D>::kSlots), wb = whole_of(b, 1);
-    std::vector<double> wx = whole_of(guess, 1);
+    std::vector<double> wa(box_.size() * kSlots), wb(box_.size()), wx(box_.size());
+    gather_whole(a.data(), kSlots, wa);
+    gather_whole(b.data(), 1, wb);
+    gather_whole(guess.data(), 1, wx);
     const long its = fallback_->solve(wa, wb, wx, rel_tol, abs_tol, true);
     for_share(rank_, [&](std::size_t k, std::size_t q) { x[k] = wx[q]; });
     return its;
   }
-  // ||b - A x|| over all ranks, x this rank's share (hypre's b_ holds b).
-  double norm_of_residual(const std::vector<double>& x) {
-    if (!empty_) {
-      check(HYPRE_StructVectorSetBoxValues(r_, lo_, hi_, const_cast<double*>(x.data())), "residual's x");
-    }
+  // ||b - A x|| over all ranks, b and x this rank's share.
+  double norm_of_residual(const std::vector<double>& b, const std::vector<double>& x) {
+    if (!empty_) check(HYPRE_StructVectorSetBoxValues(r_, lo_, hi_, const_cast<double*>(x.data())), "residual's x");
     HYPRE_StructVectorAssemble(r_);  // r_ = x (x_ keeps hypre's solution)
-    std::vector<double> rb(share_size(rank_));
-    if (!empty_) check(HYPRE_StructVectorGetBoxValues(b_, lo_, hi_, rb.data()), "residual's b");
-    std::vector<double> ax(share_size(rank_), 0.0);
-    if (!ax_) {
-      HYPRE_StructVectorCreate(comm_, grid_, &ax_);
-      HYPRE_StructVectorInitialize(ax_);
-      HYPRE_StructVectorAssemble(ax_);
-    }
     check(HYPRE_StructMatrixMatvec(1.0, A_, r_, 0.0, ax_), "matrix-vector product");
+    std::vector<double> ax(share_size(rank_), 0.0);
     if (!empty_) check(HYPRE_StructVectorGetBoxValues(ax_, lo_, hi_, ax.data()), "matrix-vector product");
     double sum = 0;
-    for (std::size_t k = 0; k < ax.size(); ++k) sum += (rb[k] - ax[k]) * (rb[k] - ax[k]);
+    for (std::size_t k = 0; k < ax.size(); ++k) sum += (b[k] - ax[k]) * (b[k] - ax[k]);
     MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
     return std::sqrt(sum);
   }
-  // The whole box's array (`width` per point) on every rank from every
-  // rank's share.
-  std::vector<double> whole_of(const std::vector<double>& mine_rows, int width) const {
+  // The whole box's array (`width` values per point) on every rank from
+  // every rank's share (`mine`, its box order).
+  void gather_whole(const double* mine, int width, std::vector<double>& out) {
     std::vector<int> counts(counts_.size()), starts(starts_.size());
     for (std::size_t r = 0; r < counts_.size(); ++r) counts[r] = counts_[r] * width;
     for (std::size_t r = 0; r < starts_.size(); ++r) starts[r] = starts_[r] * width;
-    std::vector<double> all(static_cast<std::size_t>(starts.back())), out(box_.size() * width);
-    MPI_Allgatherv(mine_rows.data(), counts[rank_], MPI_DOUBLE, all.data(), counts.data(), starts.data(),
-                   MPI_DOUBLE, comm_);
+    gathered_.resize(static_cast<std::size_t>(starts.back()));
+    MPI_Allgatherv(mine, counts[rank_], MPI_DOUBLE, gathered_.data(), counts.data(), starts.data(), MPI_DOUBLE,
+                   comm_);
     for (int r = 0; r < static_cast<int>(shares_.size()); ++r)
       for_share(r, [&](std::size_t k, std::size_t q) {
-        std::copy_n(&all[(starts_[r] + k) * width], width, &out[q * width]);
+        std::copy_n(&gathered_[(starts_[r] + k) * width], width, &out[q * width]);
       });
-    return out;
   }
 
   // This rank's values of a whole-box array (`width` per point), for hypre.
@@ -262,11 +257,7 @@ class HypreSystem final : public StructSystem<D> {
     }
     x_mine_.resize(share_size(rank_));
     if (!empty_) check(HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x_mine_.data()), "solution");
-    gathered_.resize(starts_.back());
-    MPI_Allgatherv(x_mine_.data(), counts_[rank_], MPI_DOUBLE, gathered_.data(), counts_.data(), starts_.data(),
-                   MPI_DOUBLE, comm_);
-    for (int r = 0; r < static_cast<int>(shares_.size()); ++r)
-      for_share(r, [&](std::size_t k, std::size_t q) { x[q] = gathered_[starts_[r] + k]; });
+    gather_whole(x_mine_.data(), 1, x);
   }
 
   // hypre's set-up of a solver allocates anew without freeing what the last

@@ -220,6 +220,9 @@ class GasSolver {
   // A face field's ghost planes from the interior: wrapped along periodic
   // axes, from the neighbour beyond a cut; beyond a wall left as they are.
   void wrap_ghost_planes(std::vector<double>& f) const;
+  // What the particles read at their stencils' corners (Eq. 3: u_f, grad p,
+  // div tau), its ghost planes wrapped and filled beyond the cuts.
+  void wrap_particle_fields();
   void apply_flux_boundaries(std::array<std::vector<double>, D>& G) const;
   void update_drive();
   void check_finite() const;

@@ -36,7 +36,7 @@ struct GasGrid {
   GasGrid() = default;
   GasGrid(std::array<int, D> n_, std::array<double, D> lo, std::array<double, D> hi, std::array<bool, D> per,
           double depth_)
-      : n(n_), domain(n_), lower(lo), periodic(per), depth(D == 2 ? depth_ : 1.0) {
+      : n(n_), lower(lo), domain(n_), periodic(per), depth(D == 2 ? depth_ : 1.0) {
     total = 1;
     cells = 1;
     for (int a = 0; a < D; ++a) {
