@@ -7,6 +7,18 @@
 namespace ibdem {
 
 namespace {
+// All ranks on this machine (or no mpirun at all) and no transport chosen
+// by the user: OpenMPI's point-to-point layer ob1 over shared memory is
+// what it ends with anyway; naming it skips the probe of network fabrics
+// (0.2 s of MPI_Init here, 0.04 s without it).
+void prefer_shared_memory() {
+  if (std::getenv("OMPI_MCA_pml")) return;
+  const char* world = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const bool one_node = !world || (local && std::atoi(local) == std::atoi(world));
+  if (one_node) setenv("OMPI_MCA_pml", "ob1", 0);
+}
+
 void finalize() {
   int done = 0;
   MPI_Finalized(&done);
@@ -22,6 +34,7 @@ bool mpi_started() {
 
 void ensure_mpi() {
   if (mpi_started()) return;
+  prefer_shared_memory();
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   std::atexit(finalize);
