@@ -8,6 +8,7 @@
 #include "ibdem/app/insertion.hpp"
 #include "ibdem/app/body_shape.hpp"
 #include "ibdem/app/static_checks.hpp"
+#include "ibdem/parallel/particle_scatter.hpp"
 #include "ibdem/util/error.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
@@ -41,12 +42,57 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   frame_ = scene_frame<D>(s);
   bodies_ = scene_bodies<D>(s);
   Particles<D> p;
-  if (resume) {
-    if (!s.species.empty()) load_particles(*resume, p);  // the gas alone has none
+  std::optional<SlabSplit> split;  // under mpirun: the ranks' slabs
+  double rmin = 1e300, mean_d = 1e-3;
+  // Under mpirun with particles rank 0 alone makes (or reads) the whole set,
+  // plans the slabs and hands every rank its slab's part.
+  const bool hand_out = mpi_ranks() > 1 && !s.species.empty();
+  enum : int { kMade = 1, kRefused = 2, kFailed = 3 };
+  if (!hand_out || mpi_rank() == 0) {
+    try {
+      if (resume) {
+        if (!s.species.empty()) load_particles(*resume, p);  // the gas alone has none
+      } else {
+        p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
+      }
+      split = plan_ranks(p, resume);
+    } catch (const InputError&) {
+      if (hand_out) broadcast(kRefused);  // the others end too, quietly (exit 2)
+      throw;
+    } catch (...) {
+      if (hand_out) broadcast(kFailed);
+      throw;
+    }
+    if (hand_out) broadcast(kMade);
+    double dsum = 0;
+    for (double r : p.radius) rmin = std::min(rmin, r), dsum += 2 * r;
+    if (p.size()) mean_d = dsum / p.size();
   } else {
-    p = scene_particles<D>(s, rng_, bodies_, frame_);  // with the static refusals, before any settling
+    const int made = broadcast(0);
+    if (made == kRefused) throw InputError("rank 0 refused the scene (its message says why)");
+    if (made != kMade) throw RunError("rank 0 could not set up the particles (its message says why)");
   }
-  const std::optional<SlabSplit> split = plan_ranks(p, resume);  // under mpirun: this rank's slab
+  if (hand_out) {
+    if (!split) split.emplace();
+    broadcast_split(MPI_COMM_WORLD, *split);
+    ranks_ = split->ranks;
+    double v[2] = {rmin, mean_d};
+    MPI_Bcast(v, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    rmin = v[0];
+    mean_d = v[1];
+    if (!resume) {  // insertion drew from the random engine on rank 0: its state to all
+      std::ostringstream os;
+      os << rng_;
+      std::string st = os.str();
+      int len = static_cast<int>(st.size());
+      MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
+      st.resize(len);
+      MPI_Bcast(st.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
+      std::istringstream is(st);
+      is >> rng_;
+    }
+    scatter_particles(MPI_COMM_WORLD, *split, p);
+  }
   if (split) split_ = *split;
   dt_ = resolve_time_step(s);
   if (s.species.empty()) {  // the gas alone: no particles, no DEM; a step is a gas step
@@ -63,14 +109,10 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
   box.lower = s.lower;
   box.upper = s.upper;
   box.periodic = s.periodic;
-  double rmin = 1e300;
-  for (double r : p.radius) rmin = std::min(rmin, r);
   const DemRun run{dt_, s.dem.skin * rmin, threads};
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s.gravity[k];
-  double dsum = 0;
-  for (double r : p.radius) dsum += 2 * r;
-  depth_ = D == 2 ? s.depth.value_or(p.size() ? dsum / p.size() : 1e-3) : 1.0;
+  depth_ = D == 2 ? s.depth.value_or(mean_d) : 1.0;
   if (resume) depth_ = resume->scalar("run/slab_depth");  // as summed in the first run's particle order
   for (auto& b : bodies_) b.set_slab_depth(depth_);
   dem_ = std::make_unique<DemSolver<D>>(std::move(p), material_table(s), box, domain_walls(s), g, s.dem, run,

@@ -162,13 +162,17 @@ void DemSolver<D>::apply_records(const std::vector<PairRecord<D>>& records) {
 
 template <int D>
 void DemSolver<D>::take_slab(MPI_Comm comm, const SlabSplit& split) {
+  // p_ is the whole set, or (handed out by rank 0) this slab's part already.
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
-  n_total_ = p_.size();
+  MPI_Allreduce(MPI_IN_PLACE, &rmax, 1, MPI_DOUBLE, MPI_MAX, comm);
   halo_ = std::make_unique<ParticleHalo<D>>(comm, split, 2 * rmax + run_.skin);
   p_.keep(halo_->owned_of(p_));  // the whole set's memory goes back
   malloc_trim(0);                // to the system, too (glibc keeps freed heap otherwise)
   n_own_ = p_.size();
+  std::uint64_t own = n_own_, all = 0;
+  MPI_Allreduce(&own, &all, 1, MPI_UINT64_T, MPI_SUM, comm);
+  n_total_ = all;
   nl_ = NeighborList<D>();
   nl_.configure(halo_->local_box(box_, run_.skin), rmax, run_.skin, 2 * n_own_);
 }

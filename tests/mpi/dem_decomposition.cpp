@@ -21,6 +21,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -28,6 +29,7 @@
 #include "dem_fixture.hpp"
 #include "ibdem/dem/checkpoint_pieces.hpp"
 #include "ibdem/io/checkpoint_file.hpp"
+#include "ibdem/parallel/particle_scatter.hpp"
 #include "ibdem/parallel/slab_split.hpp"
 #include "ibdem/util/mpi_env.hpp"
 
@@ -231,4 +233,55 @@ TEST_CASE("a checkpoint fetched in small pieces or in one is the same file", "[m
   REQUIRE(own.size() == mine);
   for (const auto& r : own) missing += !in_file.count({r.a, r.b});
   CHECK(missing == 0);
+}
+
+// Under mpirun rank 0 alone makes the particle set and hands every rank its
+// slab's part (parallel/particle_scatter.hpp): each rank must end with
+// exactly the particles a rank keeping its slab of the whole set keeps
+// (ParticleHalo::owned_of: the set's order), every field the same bytes,
+// whether the rows travel 37 at a time (many messages, none on a field's
+// edge) or in one message; the split itself is rank 0's on every rank.
+TEST_CASE("a set made on rank 0 reaches every rank as its slab's part, field for field", "[mpi][dem]") {
+  ensure_mpi();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  const Bed bed = make_bed();  // every rank makes it here, as the reference
+  double rmax = 0;
+  for (double r : bed.p.radius) rmax = std::max(rmax, r);
+  SlabSplit split;
+  if (rank == 0) split = balanced_slabs<3>(bed.box, 0, bed.p.x, ranks, 2 * (2 * rmax + bed.run.skin));
+  broadcast_split(MPI_COMM_WORLD, split);
+  const SlabSplit ref = balanced_slabs<3>(bed.box, 0, bed.p.x, ranks, 2 * (2 * rmax + bed.run.skin));
+  CHECK(split.axis == ref.axis);
+  CHECK(split.ranks == ranks);
+  CHECK(split.periodic == ref.periodic);
+  CHECK(split.cut == ref.cut);
+  std::vector<std::uint32_t> own;
+  for (std::uint32_t i = 0; i < bed.p.size(); ++i)
+    if (ref.owner(bed.p.x[i][ref.axis]) == rank) own.push_back(i);
+  Particles<3> expect = bed.p;
+  expect.keep(own);
+  for (const std::size_t chunk : {std::size_t{37}, std::size_t{1} << 20}) {
+    INFO("rows per message " << chunk << ", rank " << rank << " of " << ranks);
+    Particles<3> p;
+    if (rank == 0) p = bed.p;  // the others start empty
+    scatter_particles(MPI_COMM_WORLD, split, p, chunk);
+    REQUIRE(p.size() == expect.size());
+    if (ranks > 1) CHECK(p.size() < bed.p.size());
+    int fields = 0;
+    Particles<3>::for_each_field(p, [&](const ParticleField& f, const auto& a) {
+      Particles<3>::for_each_field(expect, [&](const ParticleField& g, const auto& b) {
+        if (std::string(f.name) != g.name) return;
+        ++fields;
+        INFO(f.name);
+        REQUIRE(a.size() == b.size());
+        CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+      });
+    });
+    CHECK(fields == 12);
+    std::uint64_t mine = p.size(), all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    CHECK(all == bed.p.size());
+  }
 }

@@ -204,6 +204,16 @@ TEST_CASE("on more than one rank, what is not divided yet is refused once, with 
   INFO(thin.out);
   CHECK(thin.code == 2);
   CHECK(thin.out.find("too short for 4 slabs") != std::string::npos);
+  // Rank 0 alone makes the particles (parallel/particle_scatter.hpp): an
+  // insertion it refuses ends the others too, said once, exit 2, no hang.
+  const auto ins = mpirun(4, "run " + kBed + " --out " + ibdem::test::fresh_dir("mpi_run", "insert") +
+                                 " --set particles.1.insert.upper=[0.0036,0.0012,0.00125]");
+  INFO(ins.out);
+  CHECK(ins.code == 2);
+  const std::string thinner = "the insertion region is thinner along z";
+  const auto at = ins.out.find(thinner);
+  CHECK(at != std::string::npos);
+  CHECK(ins.out.find(thinner, at + 1) == std::string::npos);
 }
 
 // On several ranks rank 0 writes the checkpoint while the others serve its
