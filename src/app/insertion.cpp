@@ -1,39 +1,60 @@
 #include "ibdem/app/insertion.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "ibdem/util/error.hpp"
 
 namespace ibdem {
 
-std::vector<FileParticle> read_particle_csv(const std::string& path, int dim) {
+namespace {
+
+// One cell of a particle file as a finite number. As strtod took them:
+// leading blanks and a plus sign allowed, nothing after the number.
+bool finite_cell(std::string_view c, double& v) {
+  const char* b = c.data();
+  const char* e = b + c.size();
+  while (b < e && (*b == ' ' || *b == '\t')) ++b;
+  if (b + 1 < e && *b == '+' && b[1] != '-') ++b;
+  const auto [end, ec] = std::from_chars(b, e, v);
+  return ec == std::errc() && end == e && end != b && std::isfinite(v);
+}
+
+}  // namespace
+
+void scan_particle_csv(const std::string& path, int dim, const std::function<void(const FileParticle&)>& row) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the particle file");
   const std::size_t ncol = 2 * dim + 1;
   const std::string expect = dim == 3 ? "x,y,z,vx,vy,vz,diameter" : "x,y,vx,vy,diameter";
-  std::vector<FileParticle> out;
+  std::size_t rows = 0;
   std::string line;
+  std::vector<std::string_view> cells;
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    auto is_num = [](const std::string& c, double& v) {
-      char* end = nullptr;
-      v = std::strtod(c.c_str(), &end);
-      return end != c.c_str() && *end == '\0' && std::isfinite(v);
-    };
+    cells.clear();
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = line.find(',', from);
+      cells.emplace_back(line.data() + from, (comma == std::string::npos ? line.size() : comma) - from);
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+      if (from == line.size()) break;  // a trailing comma adds no column (as the reader always took it)
+    }
     double v0;
-    if (out.empty() && !cells.empty() && !is_num(cells[0], v0)) {
+    if (rows == 0 && !finite_cell(cells[0], v0)) {  // a header, before the first row only
       std::string h;
-      for (auto& c : cells) h += (h.empty() ? "" : ",") + c;
+      for (auto c : cells) {
+        if (!h.empty()) h += ',';
+        h.append(c);
+      }
       if (h != expect)
         throw InputError(path + ":" + std::to_string(lineno) + ": header is \"" + h + "\"; a " +
                          std::to_string(dim) + "-D scene expects \"" + expect + "\"");
@@ -43,11 +64,11 @@ std::vector<FileParticle> read_particle_csv(const std::string& path, int dim) {
       throw InputError(path + ":" + std::to_string(lineno) + ": " + std::to_string(cells.size()) +
                        " columns; a " + std::to_string(dim) + "-D scene expects " + std::to_string(ncol) + " (" +
                        expect + ")");
-    std::vector<double> v(ncol);
+    double v[7];
     for (std::size_t c = 0; c < ncol; ++c)
-      if (!is_num(cells[c], v[c]))
+      if (!finite_cell(cells[c], v[c]))
         throw InputError(path + ":" + std::to_string(lineno) + ": column " + std::to_string(c + 1) + " \"" +
-                         cells[c] + "\" is not a finite number");
+                         std::string(cells[c]) + "\" is not a finite number");
     FileParticle fp;
     for (int k = 0; k < dim; ++k) {
       fp.x[k] = v[k];
@@ -55,10 +76,17 @@ std::vector<FileParticle> read_particle_csv(const std::string& path, int dim) {
     }
     fp.diameter = v[2 * dim];
     if (!(fp.diameter > 0))
-      throw InputError(path + ":" + std::to_string(lineno) + ": diameter " + cells[2 * dim] + " must be > 0 m");
-    out.push_back(fp);
+      throw InputError(path + ":" + std::to_string(lineno) + ": diameter " + std::string(cells[2 * dim]) +
+                       " must be > 0 m");
+    row(fp);
+    ++rows;
   }
-  if (out.empty()) throw InputError(path + ": the particle file holds no particles");
+  if (rows == 0) throw InputError(path + ": the particle file holds no particles");
+}
+
+std::vector<FileParticle> read_particle_csv(const std::string& path, int dim) {
+  std::vector<FileParticle> out;
+  scan_particle_csv(path, dim, [&](const FileParticle& fp) { out.push_back(fp); });
   return out;
 }
 

@@ -31,7 +31,7 @@ std::vector<double> species_min_radius(const Scene& s) {
       r.push_back(0.5 * (sp.diameter_mean - 3 * sp.diameter_std));
     } else {
       double dmin = 1e300;
-      for (const auto& fp : read_particle_csv(sp.file, s.dimensions)) dmin = std::min(dmin, fp.diameter);
+      scan_particle_csv(sp.file, s.dimensions, [&](const FileParticle& fp) { dmin = std::min(dmin, fp.diameter); });
       r.push_back(0.5 * dmin);
     }
   }

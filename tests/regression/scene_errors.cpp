@@ -136,6 +136,42 @@ TEST_CASE("particles inserted outside the domain", "[unit][scene]") {
                {"particle 2", "outside the domain"}, "run");
 }
 
+// The particle file's reader (app/insertion.cpp): what a spreadsheet or a
+// script writes is read (a header, comments, CRLF, blanks before a number,
+// a plus sign, a trailing comma), and a bad row is refused naming the
+// file, its line and the column, exit 2, by check as by run.
+TEST_CASE("a particle file: what is read, and a bad row refused by line and column", "[unit][scene]") {
+  fs::create_directories("scene_errors");
+  const std::string scene = replace(kBase, "count = 20\ndiameter = 100e-6", "file = \"rows.csv\"");
+  std::ofstream("scene_errors/rows.csv") << "# two glass beads\r\nx,y,vx,vy,diameter\r\n 0.0005,+0.0005,0,0,1e-4\r\n"
+                                            "0.0015,0.0005,0,-0.01,.0001,\r\n";
+  const std::string path = write_scene("rows", scene);
+  const CommandResult ok = run_ibdem("check " + path);
+  INFO(ok.out);
+  CHECK(ok.code == 0);
+  CHECK(ok.out.find("2 particles") != std::string::npos);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"x,y,vx,vy,diameter\n0.0005,0.0005,0,0,1e-4,7\n", "rows.csv:2: 6 columns; a 2-D scene expects 5"},
+      {"x,y,vx,vy,diam\n0.0005,0.0005,0,0,1e-4\n", "rows.csv:1: header is \"x,y,vx,vy,diam\""},
+      {"0.0005,0.0005,0,0,-1e-4\n", "rows.csv:1: diameter -1e-4 must be > 0 m"},
+      {"0.0005,0.0005,0,nan,1e-4\n", "rows.csv:1: column 4 \"nan\" is not a finite number"},
+      {"0.0005,0.0005,0,+-1,1e-4\n", "rows.csv:1: column 4 \"+-1\" is not a finite number"},
+      {"0.0005,0.0005,0,0,1e-4 \n", "rows.csv:1: column 5 \"1e-4 \" is not a finite number"},
+      {"# nothing\n", "rows.csv: the particle file holds no particles"},
+  };
+  for (const auto& [rows, message] : bad) {
+    std::ofstream("scene_errors/rows.csv") << rows;
+    for (const std::string command : {"check", "run"}) {
+      fs::remove_all("scene_errors/run_rows");
+      const CommandResult r =
+          run_ibdem(command + " " + path + (command == "run" ? " --out scene_errors/run_rows --quiet" : ""));
+      INFO(command << ": " << r.out);
+      CHECK(r.code == 2);
+      CHECK(r.out.find(message) != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("a time step above the Rayleigh step is refused with the limit", "[unit][scene]") {
   expect_error("dt_too_large", kBase + "\n[dem]\ntime_step = 1e-6\n",
                {"time_step = 1e-06 s is above the Rayleigh time step", "Use time_step <="});

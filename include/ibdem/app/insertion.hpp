@@ -25,5 +25,9 @@ struct FileParticle {
   double diameter = 0;
 };
 std::vector<FileParticle> read_particle_csv(const std::string& path, int dimensions);
+// The same file row by row, holding none of it (the smallest diameter of a
+// 1e6-particle file without 56 MB of rows). Throws InputError naming the
+// file and line of a bad row.
+void scan_particle_csv(const std::string& path, int dimensions, const std::function<void(const FileParticle&)>& row);
 
 }  // namespace ibdem
