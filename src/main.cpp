@@ -58,10 +58,12 @@ const CommandHelp kCommands[] = {
                   --set dem.rayleigh_fraction=0.1 --set gas.cells=[40,60]
                   --set bodies.0.shape.radius=1e-3 (numbers index [[...]] arrays from 0)
 )"},
-    {"check", "ibdem check SCENE.toml [--set KEY=VALUE ...]",
+    {"check", "ibdem check SCENE.toml [--set KEY=VALUE ...] [--ranks N]",
      R"(check: validate the scene, print the set-up (species, walls by face, gas, bodies) and
   the stability report (every time-step limit, used against allowed); runs nothing.
   Refuses (exit 2) what `run` would refuse for static reasons.
+  --ranks N   also what `mpirun -np N ibdem run` refuses (slabs too thin, too few gas
+              cells) and how it divides the scene (under mpirun: its rank count)
 )"},
     {"render", "ibdem render DIR [--frame N | --all] [--movie] [--width W --height H] [--backend osmesa|egl]", ""},
     {"plot", "ibdem plot DIR [DIR2 ...] [--probe NAME] [--columns a,b] [--out FILE.png] [--width W --height H]\n"
@@ -205,19 +207,28 @@ int cmd_run(const std::vector<std::string>& a) {
 }
 
 int cmd_check(const std::vector<std::string>& a) {
+  // Under mpirun: what a run on that many ranks refuses; rank 0 alone speaks.
+  int ranks = ibdem::launched_ranks();
+  if (ibdem::launched_rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return ibdem::kExitRunFailed;
   std::string scene;
   std::vector<std::string> overrides;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a[i] == "--set") {
       if (i + 1 >= a.size()) bad_option("--set needs a value KEY=VALUE");
       overrides.push_back(a[++i]);
+    } else if (a[i] == "--ranks") {
+      if (i + 1 >= a.size()) bad_option("--ranks needs a number of MPI ranks");
+      const std::string v = a[++i];
+      const double n = parse_number("--ranks", v);
+      if (n != static_cast<int>(n) || n < 1 || n > 1e6) bad_option("--ranks " + v + ": expected a whole number from 1");
+      ranks = static_cast<int>(n);
     } else if (!a[i].empty() && a[i][0] == '-') bad_option("check: unknown option " + a[i]);
     else if (scene.empty()) scene = a[i];
     else bad_option("check: expected exactly one scene file (" + scene + ", " + a[i] + ")");
   }
   if (scene.empty()) bad_option("check: expected exactly one scene file");
   const ibdem::Scene s = ibdem::load_scene(scene, overrides);
-  ibdem::check_scene(s, std::cout);
+  ibdem::check_scene(s, std::cout, ranks);
   std::cout << "ibdem: " << scene << " is valid\n";
   return ibdem::kExitDone;
 }
@@ -444,7 +455,8 @@ int main(int argc, char** argv) {
     if (cmd == "study") return cmd_study(rest);
     bad_option("unknown command '" + cmd + "'");
   } catch (const ibdem::InputError& e) {
-    if (ibdem::mpi_rank() == 0) std::cerr << "ibdem: error: " << e.what() << "\n";  // every rank found the same
+    if (ibdem::mpi_rank() == 0 && ibdem::launched_rank() == 0)  // every rank found the same
+      std::cerr << "ibdem: error: " << e.what() << "\n";
     return ibdem::kExitBadInput;
   } catch (const ibdem::RunError& e) {
     std::cerr << "ibdem: run failed: " << e.what() << "\n";

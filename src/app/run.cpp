@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "ibdem/app/progress.hpp"
+#include "ibdem/app/rank_plan.hpp"
 #include "ibdem/app/report.hpp"
 #include "ibdem/app/run_folder.hpp"
 #include "ibdem/app/run_header.hpp"
@@ -398,7 +399,7 @@ RunResult run_loop(const Scene& s, const RunOptions& o, Simulation<D>& sim, RunR
 }
 
 template <int D>
-void check_dim(const Scene& s, std::ostream& out) {
+void check_dim(const Scene& s, std::ostream& out, int ranks) {
   refuse_memory(s);  // first: a scene too large for the machine is refused before anything is built
   const double dt = resolve_time_step(s);
   std::vector<std::string> warnings;
@@ -485,6 +486,10 @@ void check_dim(const Scene& s, std::ostream& out) {
   const auto p = scene_particles<D>(s, rng, bodies, frame);
   out << "set-up     " << p.size() << " particles placed (the run's own insertion); memory about "
       << format_bytes(memory_estimate(s, p.size())) << " of " << format_bytes(machine_memory()) << "\n";
+  if (ranks > 1) {
+    const RankPlan plan = plan_rank_slabs<D>(s, p, ranks);
+    out << "ranks      " << plan.said << "\n";
+  }
 }
 
 }  // namespace
@@ -498,8 +503,8 @@ RunResult run_scene(const Scene& s, const RunOptions& o) {
   return s.dimensions == 2 ? run_dim<2>(s, o) : run_dim<3>(s, o);
 }
 
-void check_scene(const Scene& s, std::ostream& out) {
-  if (s.dimensions == 2) check_dim<2>(s, out); else check_dim<3>(s, out);
+void check_scene(const Scene& s, std::ostream& out, int ranks) {
+  if (s.dimensions == 2) check_dim<2>(s, out, ranks); else check_dim<3>(s, out, ranks);
 }
 
 }  // namespace ibdem

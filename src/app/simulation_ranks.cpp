@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ibdem/app/simulation.hpp"
+#include "ibdem/app/rank_plan.hpp"
 #include "ibdem/parallel/slab_split.hpp"
 #include "ibdem/util/error.hpp"
 #include "ibdem/util/mpi_env.hpp"
@@ -17,56 +18,10 @@ template <int D>
 std::optional<SlabSplit> Simulation<D>::plan_ranks(const Particles<D>& p, const StateReader*) {
   const int n = mpi_ranks();
   if (n == 1) return std::nullopt;
-  Box box;
-  box.lower = s_.lower;
-  box.upper = s_.upper;
-  box.periodic = s_.periodic;
-  Vec<D> g;
-  for (int k = 0; k < D; ++k) g[k] = s_.gravity[k];
-  if (s_.species.empty() && s_.gas) return gas_slabs(box, g, n);
-  if (s_.species.empty()) throw InputError(s_.file + ": a scene without particles or gas has nothing to share between MPI ranks");
-  double rmin = 1e300, rmax = 0;
-  for (double r : p.radius) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
-  const double ghost = 2 * rmax + s_.dem.skin * rmin;  // the pair cut-off of the neighbor list
-  const int axis = slab_axis<D>(box, g);
-  SlabSplit split;
-  try {
-    split = balanced_slabs<D>(box, axis, p.x, n, 2 * ghost);
-  } catch (const InputError& e) {
-    throw InputError(s_.file + ": " + e.what());
-  }
+  RankPlan plan = plan_rank_slabs<D>(s_, p, n);  // what check --ranks N says and refuses
   ranks_ = n;
-  std::ostringstream d;
-  d << n << " MPI ranks, slabs along " << "xyz"[axis] << " cut at equal particle counts (each at least "
-    << 2 * ghost << " m): cuts";
-  for (double c : split.cut) d << " " << c;
-  decomposition_ = d.str();  // the counts follow once the DEM has its slabs (simulation.cpp)
-  return split;
-}
-
-// The gas alone: nothing to balance but the cells; the grid is divided
-// into slabs of equal cell counts along the axis a bed would be cut along,
-// each rank stepping its own (its linear systems' rows too).
-template <int D>
-SlabSplit Simulation<D>::gas_slabs(const Box& box, const Vec<D>& g, int n) {
-  const int axis = slab_axis<D>(box, g), cells = s_.gas->cells[axis];
-  constexpr int kPlanes = GasGrid<D>::kGhost;  // a halo one rank deep
-  if (cells < kPlanes * n)
-    throw InputError(s_.file + ": [gas] cells has " + std::to_string(cells) + " along " + "xyz"[axis] + ", too few for " +
-                     std::to_string(n) + " MPI ranks (each needs " + std::to_string(kPlanes) +
-                     " planes of cells): at most " + std::to_string(cells / kPlanes));
-  SlabSplit split;
-  split.axis = axis;
-  split.ranks = n;
-  split.periodic = s_.periodic[axis];
-  const double h = (s_.upper[axis] - s_.lower[axis]) / cells;
-  for (int r = 0; r <= n; ++r) split.cut.push_back(r == n ? s_.upper[axis] : s_.lower[axis] + (r * cells / n) * h);
-  ranks_ = n;
-  std::ostringstream d;
-  d << n << " MPI ranks, the gas alone: the grid divided into slabs along " << "xyz"[axis] << ": cells";
-  for (int f : cells_of_slabs(split, s_.lower[axis], h, cells)) d << " " << f;
-  decomposition_ = d.str();
-  return split;
+  decomposition_ = plan.said;  // the counts follow once the DEM has its slabs (simulation.cpp)
+  return plan.split;
 }
 
 template <int D>

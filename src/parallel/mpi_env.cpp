@@ -46,6 +46,11 @@ int launched_ranks() {
   return r > 0 ? r : 1;
 }
 
+int launched_rank() {
+  const char* r = std::getenv("OMPI_COMM_WORLD_RANK");
+  return r ? std::atoi(r) : 0;
+}
+
 int mpi_rank() {
   if (!mpi_started()) return 0;
   int r = 0;

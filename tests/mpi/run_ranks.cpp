@@ -204,6 +204,25 @@ TEST_CASE("on more than one rank, what is not divided yet is refused once, with 
   INFO(thin.out);
   CHECK(thin.code == 2);
   CHECK(thin.out.find("too short for 4 slabs") != std::string::npos);
+  // check refuses it too, given the rank count (--ranks, or under mpirun), said once.
+  const std::string thin_keys = " --set domain.upper=[0.00045,0.00045,0.0024] --set particles.0.count=20"
+                                " --set particles.1.count=10 --set particles.0.insert.upper=[0.00045,0.00045,0.0012]"
+                                " --set particles.1.insert.upper=[0.00045,0.00045,0.0024] --set probes.0.ids=[0,1]";
+  const auto checked = run_ibdem("check " + kBed + thin_keys + " --ranks 4");
+  INFO(checked.out);
+  CHECK(checked.code == 2);
+  CHECK(checked.out.find("too short for 4 slabs") != std::string::npos);
+  CHECK(run_ibdem("check " + kBed + thin_keys).code == 0);  // one rank takes it
+  const auto under = mpirun(4, "check " + kBed + thin_keys);
+  INFO(under.out);
+  CHECK(under.code == 2);
+  const auto said = under.out.find("too short for 4 slabs");
+  CHECK(said != std::string::npos);
+  CHECK(under.out.find("too short for 4 slabs", said + 1) == std::string::npos);
+  const auto plan = run_ibdem("check " + kBed + " --ranks 2");
+  INFO(plan.out);
+  CHECK(plan.code == 0);
+  CHECK(plan.out.find("ranks      2 MPI ranks, slabs along x cut at equal particle counts") != std::string::npos);
   // Rank 0 alone makes the particles (parallel/particle_scatter.hpp): an
   // insertion it refuses ends the others too, said once, exit 2, no hang.
   const auto ins = mpirun(4, "run " + kBed + " --out " + ibdem::test::fresh_dir("mpi_run", "insert") +

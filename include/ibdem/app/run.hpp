@@ -44,6 +44,8 @@ extern std::atomic<bool> g_interrupted;
 RunResult run_scene(const Scene& s, const RunOptions& o);
 // Validates everything a run would (time steps, particle creation), prints
 // the set-up and the stability report. Throws InputError like run would.
-void check_scene(const Scene& s, std::ostream& out);
+// ranks > 1: also what `mpirun -np ranks ibdem run` refuses for the split
+// (app/rank_plan.hpp), and how it would divide the scene.
+void check_scene(const Scene& s, std::ostream& out, int ranks = 1);
 
 }  // namespace ibdem

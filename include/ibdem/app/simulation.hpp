@@ -213,7 +213,6 @@ class Simulation {
   SlabSplit split_;  // the ranks' slabs (on more than one rank)
   // The slabs of this run's ranks (none on one rank); refuses what is not divided yet.
   std::optional<SlabSplit> plan_ranks(const Particles<D>& p, const StateReader* resume);
-  SlabSplit gas_slabs(const Box& box, const Vec<D>& gravity, int ranks);
   // The DEM's part of a checkpoint on several ranks (rank 0, after gather(true)).
   void save_dem_gathered(StateWriter& w) const;
   // This rank's value, or every rank's largest or sum (one rank: itself).

@@ -14,6 +14,8 @@ bool mpi_started();
 // The ranks mpirun started (OpenMPI's OMPI_COMM_WORLD_SIZE; 1 without
 // mpirun), known before MPI starts.
 int launched_ranks();
+// This process's rank among them (OMPI_COMM_WORLD_RANK; 0 without mpirun).
+int launched_rank();
 // This process's rank and the ranks of MPI_COMM_WORLD (0 and 1 before MPI starts).
 int mpi_rank();
 int mpi_ranks();
