@@ -155,11 +155,16 @@ int parse_threads(const std::string& v) {
   return static_cast<int>(t);
 }
 
+// Under mpirun rank 0 alone speaks: the others' standard output goes nowhere.
+bool quiet_unless_rank_0() {
+  return ibdem::launched_rank() == 0 || std::freopen("/dev/null", "w", stdout) != nullptr;
+}
+
 int cmd_run(const std::vector<std::string>& a) {
-  // Under mpirun -np N (N > 1): MPI from the start; rank 0 alone speaks.
+  // Under mpirun -np N (N > 1): MPI from the start.
   if (ibdem::launched_ranks() > 1) {
     ibdem::ensure_mpi();
-    if (ibdem::mpi_rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return ibdem::kExitRunFailed;
+    if (!quiet_unless_rank_0()) return ibdem::kExitRunFailed;
   }
   ibdem::RunOptions o;
   std::string scene;
@@ -207,9 +212,9 @@ int cmd_run(const std::vector<std::string>& a) {
 }
 
 int cmd_check(const std::vector<std::string>& a) {
-  // Under mpirun: what a run on that many ranks refuses; rank 0 alone speaks.
+  // Under mpirun: what a run on that many ranks refuses.
   int ranks = ibdem::launched_ranks();
-  if (ibdem::launched_rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return ibdem::kExitRunFailed;
+  if (!quiet_unless_rank_0()) return ibdem::kExitRunFailed;
   std::string scene;
   std::vector<std::string> overrides;
   for (std::size_t i = 0; i < a.size(); ++i) {

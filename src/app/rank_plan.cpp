@@ -8,12 +8,17 @@
 
 namespace ibdem {
 
-template <int D>
-RankPlan plan_rank_slabs(const Scene& s, const Particles<D>& p, int n) {
+Box scene_box(const Scene& s) {
   Box box;
   box.lower = s.lower;
   box.upper = s.upper;
   box.periodic = s.periodic;
+  return box;
+}
+
+template <int D>
+RankPlan plan_rank_slabs(const Scene& s, const Particles<D>& p, int n) {
+  const Box box = scene_box(s);
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s.gravity[k];
   const int axis = slab_axis<D>(box, g);

@@ -7,6 +7,7 @@
 
 #include "ibdem/app/insertion.hpp"
 #include "ibdem/app/body_shape.hpp"
+#include "ibdem/app/rank_plan.hpp"
 #include "ibdem/app/static_checks.hpp"
 #include "ibdem/parallel/particle_scatter.hpp"
 #include "ibdem/util/error.hpp"
@@ -105,10 +106,7 @@ Simulation<D>::Simulation(const Scene& s, int threads, const StateReader* resume
     if (s.gas) make_gas(resume);
     return;
   }
-  Box box;
-  box.lower = s.lower;
-  box.upper = s.upper;
-  box.periodic = s.periodic;
+  const Box box = scene_box(s);
   const DemRun run{dt_, s.dem.skin * rmin, threads};
   Vec<D> g;
   for (int k = 0; k < D; ++k) g[k] = s.gravity[k];

@@ -13,6 +13,9 @@
 
 namespace ibdem {
 
+// The scene's domain as the DEM and the split see it (bounds, periodic axes).
+Box scene_box(const Scene& s);
+
 struct RankPlan {
   SlabSplit split;
   std::string said;  // "N MPI ranks, slabs along x cut at ...", as the run prints it
