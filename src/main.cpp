@@ -212,9 +212,10 @@ int cmd_run(const std::vector<std::string>& a) {
 }
 
 int cmd_check(const std::vector<std::string>& a) {
-  // Under mpirun: what a run on that many ranks refuses.
+  // Under mpirun: what a run on that many ranks refuses, said by rank 0
+  // alone (another rank's exit 2 would have mpirun end rank 0 before it speaks).
   int ranks = ibdem::launched_ranks();
-  if (!quiet_unless_rank_0()) return ibdem::kExitRunFailed;
+  if (ibdem::launched_rank() != 0) return ibdem::kExitDone;
   std::string scene;
   std::vector<std::string> overrides;
   for (std::size_t i = 0; i < a.size(); ++i) {
